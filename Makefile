@@ -1,0 +1,26 @@
+# Two commands do everything on a fresh machine (only Python 3.11+, git and apt present):
+#   make demo   installs seamujoco into .venv and runs the main job on a ready scenario
+#   make test   installs seamujoco with its test tools into .venv and runs the tests
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+OUT    ?= out
+
+.PHONY: demo test install clean
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+
+install: $(BIN)/python
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+
+demo: install
+	mkdir -p $(OUT)
+	$(BIN)/seamujoco sea scenarios/quick.toml --plot $(OUT)/sea.png
+
+test: install
+	$(BIN)/python -m pytest -q $(PYTEST_ARGS)
+
+clean:
+	rm -rf $(VENV) $(OUT) .pytest_cache .ruff_cache

@@ -1,0 +1,3 @@
+from seamujoco.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,168 @@
+"""Command line: ``seamujoco sea SCENARIO.toml [--json] [--plot FILE.png]``.
+
+Bad input ends with one line on stderr and exit code 2; no traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from seamujoco.errors import InputError
+
+
+def _sea_summary(env) -> dict:
+    """Target and realised statistics of the sea state."""
+    from seamujoco.environment.waves import peak_period_of_components
+
+    waves = env.waves
+    target = env.target_spectrum()
+    realised_m0 = waves.m0
+    summary: dict = {"components": len(waves), "fingerprint": env.fingerprint()}
+    if target is not None and target.kind != "none":
+        m0 = target.moment(0)
+        m2 = target.moment(2)
+        summary["target"] = {
+            "spectrum": target.kind, "hs_m": 4.0 * math.sqrt(m0),
+            "tp_s": target.tp if target.tp else None, "gamma": target.gamma_used,
+            "m0_m2": m0, "tz_s": 2.0 * math.pi * math.sqrt(m0 / m2),
+        }
+    if len(waves):
+        m2 = float((waves.omega**2 * waves.amplitude**2 / 2.0).sum())
+        summary["realised"] = {
+            "hs_m": waves.hs, "tp_s": peak_period_of_components(waves), "m0_m2": realised_m0,
+            "tz_s": 2.0 * math.pi * math.sqrt(realised_m0 / m2),
+            "omega_min_rad_s": float(waves.omega.min()), "omega_max_rad_s": float(waves.omega.max()),
+        }
+    return summary
+
+
+def _print_sea(env, title: str) -> None:
+    s = _sea_summary(env)
+    print(f"Sea state of {title}" if title else "Sea state")
+    t, r = s.get("target"), s.get("realised")
+    if t:
+        gamma = f", gamma {t['gamma']:.3f}" if t["gamma"] is not None else ""
+        print(f"  target    {t['spectrum']}: Hs {t['hs_m']:.3f} m, Tp {t['tp_s']:.2f} s, "
+              f"Tz {t['tz_s']:.2f} s, m0 {t['m0_m2']:.4f} m^2{gamma}")
+    if r:
+        print(f"  realised  {s['components']} components: Hs {r['hs_m']:.3f} m, "
+              f"Tp {r['tp_s']:.2f} s, Tz {r['tz_s']:.2f} s, m0 {r['m0_m2']:.4f} m^2, "
+              f"omega {r['omega_min_rad_s']:.3f}-{r['omega_max_rad_s']:.3f} rad/s")
+    else:
+        print("  calm: no wave components")
+    depth = "deep water" if math.isinf(env.water_depth) else f"{env.water_depth:g} m"
+    print(f"  depth     {depth}, {env.stretching} stretching")
+    print(f"  fingerprint {s['fingerprint']}")
+    if len(env.waves):
+        print()
+        print(f"  {'#':>3} {'amplitude_m':>11} {'omega_rad_s':>11} {'period_s':>9} "
+              f"{'direction_deg':>13} {'phase_deg':>9} {'wavelength_m':>12}")
+        w = env.waves
+        for i in range(len(w)):
+            print(f"  {i + 1:>3} {w.amplitude[i]:>11.4f} {w.omega[i]:>11.4f} "
+                  f"{2 * math.pi / w.omega[i]:>9.3f} {math.degrees(w.direction[i]):>13.2f} "
+                  f"{math.degrees(w.phase[i]):>9.2f} {2 * math.pi / w.wavenumber[i]:>12.2f}")
+
+
+def _plot_sea(env, path: Path, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    waves = env.waves
+    target = env.target_spectrum()
+    fig, (ax_s, ax_t) = plt.subplots(2, 1, figsize=(9, 7), constrained_layout=True)
+    if target is not None and target.kind != "none":
+        _lo, hi = target.support()
+        top = 1.3 * float(waves.omega.max()) if len(waves) else hi
+        w = np.linspace(0.0, min(hi, top), 2000)
+        ax_s.plot(w, target.density(w), "k-", label=f"target {target.kind}")
+    if len(waves):
+        density = waves.amplitude**2 / (2.0 * waves.bandwidth)
+        ax_s.bar(waves.omega, density, width=waves.bandwidth, alpha=0.45, color="tab:blue",
+                 edgecolor="tab:blue", label=f"{len(waves)} realised components")
+    ax_s.set_xlabel("omega [rad/s]")
+    ax_s.set_ylabel("S(omega) [m^2 s/rad]")
+    ax_s.set_title(f"Wave spectrum{' - ' + title if title else ''}  (Hs realised "
+                   f"{waves.hs:.2f} m)")
+    ax_s.legend()
+    ax_s.grid(alpha=0.3)
+    duration = 20.0 * (2.0 * math.pi / float(waves.omega[0])) if len(waves) else 100.0
+    t = np.linspace(0.0, duration, 4000)
+    zeta = np.array([env.elevation(0.0, 0.0, ti) for ti in t]).ravel()
+    ax_t.plot(t, zeta, "tab:blue", lw=0.9)
+    ax_t.set_xlabel("time [s]")
+    ax_t.set_ylabel("zeta(0, 0, t) [m]")
+    ax_t.set_title(f"Surface elevation at the origin  (fingerprint {env.fingerprint()[:12]})")
+    ax_t.grid(alpha=0.3)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _cmd_sea(args: argparse.Namespace) -> int:
+    from seamujoco.environment import Environment
+    from seamujoco.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    env = Environment.realise(scenario, seed=args.seed)
+    title = scenario.title or Path(args.scenario).stem
+    if args.plot:
+        plot_path = Path(args.plot)
+        if plot_path.suffix.lower() != ".png":
+            raise InputError(f"--plot = {args.plot!r}: must name a .png file")
+        if not plot_path.parent.exists():
+            raise InputError(f"--plot = {args.plot!r}: folder {plot_path.parent} does not exist")
+        _plot_sea(env, plot_path, title)
+    if args.json:
+        print(json.dumps({"summary": _sea_summary(env), "environment": env.to_dict()},
+                         indent=1, allow_nan=False))
+    else:
+        _print_sea(env, title)
+        if args.plot:
+            print(f"\n  plot written to {args.plot}")
+    return 0
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--seed = {text!r}: must be an integer >= 0") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"--seed = {text!r}: must be an integer >= 0")
+    return value
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, exit code 2
+        raise InputError(message)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="seamujoco", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sea = sub.add_parser("sea", help="print (or plot) the sea state a scenario realises")
+    sea.add_argument("scenario", help="scenario file (TOML)")
+    sea.add_argument("--json", action="store_true", help="print the realisation as JSON")
+    sea.add_argument("--plot", metavar="FILE.png", help="draw spectrum and elevation")
+    sea.add_argument("--seed", type=_seed, help="override the scenario's seed")
+    sea.set_defaults(func=_cmd_sea)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    try:
+        args = build_parser().parse_args(argv)
+        return args.func(args)
+    except InputError as exc:
+        print(f"seamujoco: error: {exc}", file=sys.stderr)
+        return InputError.exit_code
+    except KeyboardInterrupt:
+        print("seamujoco: interrupted", file=sys.stderr)
+        return 130

@@ -1,0 +1,159 @@
+"""Compiled kernels of linear (Airy) wave kinematics, summed over wave components.
+
+The loops run over components outside and points inside, so that the inner loop is an
+element-wise update that the compiler vectorises. numba offers no vector sin/cos/exp on
+this platform (no SVML), so they are written here as polynomials with Cody-Waite range
+reduction (the fdlibm kernels' coefficients; relative error ~1e-16 for |phase| < 1e6 rad).
+
+Phase convention (paper eq. 2): q = omega t - kx x - ky y - eps, zeta = a sin q.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# pi/2 split into three parts whose products with n < 2^20 are exact (fdlibm e_rem_pio2).
+_PIO2_1 = 1.57079632673412561417e00
+_PIO2_2 = 6.07710050630396597660e-11
+_PIO2_3 = 2.02226624879595063154e-21
+_TWO_OVER_PI = 6.36619772367581382433e-01
+# sin and cos on [-pi/4, pi/4] (fdlibm k_sin.c, k_cos.c).
+_S1, _S2, _S3 = -1.66666666666666324348e-01, 8.33333333332248946124e-03, -1.98412698298579493134e-04
+_S4, _S5, _S6 = 2.75573137070700676789e-06, -2.50507602534068634195e-08, 1.58969099521155010221e-10
+_C1, _C2, _C3 = 4.16666666666666019037e-02, -1.38888888888741095749e-03, 2.48015872894767294178e-05
+_C4, _C5, _C6 = -2.75573143513906633035e-07, 2.08757232129817482790e-09, -1.13596475577881948265e-11
+# exp on [-ln2/2, ln2/2] by its Taylor series to r^12 (error < 2e-17), times 2^-n from a table.
+_LN2_HI, _LN2_LO = 6.93147180369123816490e-01, 1.90821492927058770002e-10
+_INV_LN2 = 1.44269504088896338700e00
+_POW2_NEG = np.array([2.0**-n for n in range(1023)])  # 2^-n, n = 0 .. 1022
+_EXP_MIN = -700.0  # below this exp() is taken as e^-700 (~1e-304): zero for every purpose here
+
+
+@njit(inline="always")
+def _sincos(x):
+    """(sin x, cos x), branch-free so that loops calling it vectorise."""
+    n = math.floor(x * _TWO_OVER_PI + 0.5)
+    r = ((x - n * _PIO2_1) - n * _PIO2_2) - n * _PIO2_3
+    r2 = r * r
+    s = r + r * r2 * (_S1 + r2 * (_S2 + r2 * (_S3 + r2 * (_S4 + r2 * (_S5 + r2 * _S6)))))
+    c = 1.0 - 0.5 * r2 + r2 * r2 * (_C1 + r2 * (_C2 + r2 * (_C3 + r2 * (_C4 + r2 * (_C5 + r2 * _C6)))))
+    quadrant = np.int64(n)
+    swap = (quadrant & 1) == 1
+    sign_s = 1.0 - 2.0 * ((quadrant >> 1) & 1)
+    sign_c = 1.0 - 2.0 * (((quadrant + 1) >> 1) & 1)
+    return sign_s * (c if swap else s), sign_c * (s if swap else c)
+
+
+@njit(inline="always")
+def _exp_nonpositive(x, pow2_neg):
+    """exp(x) for x <= 0."""
+    x = max(x, _EXP_MIN)
+    n = math.floor(x * _INV_LN2 + 0.5)  # n <= 0
+    r = (x - n * _LN2_HI) - n * _LN2_LO
+    p = 1.0 + r * (1.0 + r * (1.0 / 2 + r * (1.0 / 6 + r * (1.0 / 24 + r * (1.0 / 120 + r * (
+        1.0 / 720 + r * (1.0 / 5040 + r * (1.0 / 40320 + r * (1.0 / 362880 + r * (
+            1.0 / 3628800 + r * (1.0 / 39916800 + r * (1.0 / 479001600))))))))))))
+    return p * pow2_neg[np.int64(-n)]
+
+
+@njit(cache=True, fastmath={"contract"})
+def elevation_kernel(x, y, t, amp, omega, kx, ky, phase, out):
+    """zeta_i = sum_j a_j sin(omega_j t - kx_j x_i - ky_j y_i - eps_j), into out (N,)."""
+    n = x.shape[0]
+    for i in range(n):
+        out[i] = 0.0
+    for j in range(amp.shape[0]):
+        wt = omega[j] * t - phase[j]
+        a, kxj, kyj = amp[j], kx[j], ky[j]
+        for i in range(n):
+            s, _ = _sincos(wt - kxj * x[i] - kyj * y[i])
+            out[i] += a * s
+
+
+@njit(cache=True, fastmath={"contract"})
+def kinematics_kernel(
+    points, t, amp, omega, kx, ky, k, phase, depth, wheeler, rho_g,
+    zeta, vel, acc, pres, sin_buf, cos_buf,
+):
+    """Surface elevation and particle kinematics at N points, summed over K components.
+
+    With q = omega t - k.x - eps, P = e^{k z'}, Q = e^{-k (z' + 2h)} (Q = 0 in deep water):
+      cosh k(z'+h)/sinh kh = (P + Q)/(1 - e^{-2kh}),  sinh k(z'+h)/sinh kh = (P - Q)/(1 - e^{-2kh}),
+      cosh k(z'+h)/cosh kh = (P + Q)/(1 + e^{-2kh}),
+    forms that neither overflow for large kh nor lose accuracy in shallow water, and
+      u_h = a w cosh/sinh sin q (kx, ky)/k      u_z = a w sinh/sinh cos q
+      du_h/dt = a w^2 cosh/sinh cos q (kx, ky)/k  du_z/dt = -a w^2 sinh/sinh sin q
+      p_dyn = rho g a cosh/cosh sin q
+    (Faltinsen 1990, Sea Loads, Table 2.1, with z up and the phase of paper eq. 2).
+    z' is the evaluation depth: Wheeler's z' = h (z - zeta)/(h + zeta) (z - zeta in deep
+    water), or z' = min(z, 0) (vertical stretching). Points above the instantaneous surface
+    or below the seabed get zero kinematics.
+
+    Shapes: points (N, 3); amp, omega, kx, ky, k, phase (K,); zeta, pres (N,);
+    vel, acc (3, N) (transpose for (N, 3)); sin_buf, cos_buf (K, N) scratch. depth = inf for deep water.
+    """
+    n = points.shape[0]
+    ncomp = amp.shape[0]
+    pow2_neg = _POW2_NEG
+    for i in range(n):
+        zeta[i] = 0.0
+    for j in range(ncomp):
+        wt = omega[j] * t - phase[j]
+        a, kxj, kyj = amp[j], kx[j], ky[j]
+        for i in range(n):
+            s, c = _sincos(wt - kxj * points[i, 0] - kyj * points[i, 1])
+            sin_buf[j, i] = s
+            cos_buf[j, i] = c
+            zeta[i] += a * s
+
+    finite = math.isfinite(depth)
+    zeval = np.empty(n)
+    wet = np.empty(n)
+    for i in range(n):
+        z = points[i, 2]
+        inside = z <= zeta[i] and (not finite or z >= -depth)
+        wet[i] = 1.0 if inside else 0.0
+        if wheeler:
+            if finite:
+                ze = depth * (z - zeta[i]) / (depth + zeta[i])
+            else:
+                ze = z - zeta[i]
+        else:
+            ze = z
+        zeval[i] = min(ze, 0.0)
+        pres[i] = 0.0
+    vel[:, :] = 0.0
+    acc[:, :] = 0.0
+
+    for j in range(ncomp):
+        a, w, kj = amp[j], omega[j], k[j]
+        cx, cy = kx[j] / kj, ky[j] / kj
+        if finite:
+            e2kh = _exp_nonpositive(-2.0 * kj * depth, pow2_neg)
+            alpha = 1.0 / (1.0 - e2kh)
+            beta = 1.0 / (1.0 + e2kh)
+        else:
+            alpha = 1.0
+            beta = 1.0
+        aw = a * w * alpha
+        aw2 = aw * w
+        apg = rho_g * a * beta
+        for i in range(n):
+            p_ = _exp_nonpositive(kj * zeval[i], pow2_neg)
+            q_ = _exp_nonpositive(-kj * (zeval[i] + 2.0 * depth), pow2_neg) if finite else 0.0
+            ch = (p_ + q_) * wet[i]
+            sh = (p_ - q_) * wet[i]
+            s = sin_buf[j, i]
+            c = cos_buf[j, i]
+            uh = aw * ch * s
+            ah = aw2 * ch * c
+            vel[0, i] += uh * cx
+            vel[1, i] += uh * cy
+            vel[2, i] += aw * sh * c
+            acc[0, i] += ah * cx
+            acc[1, i] += ah * cy
+            acc[2, i] -= aw2 * sh * s
+            pres[i] += apg * ch * s

@@ -1,0 +1,133 @@
+"""Loading scenario files: TOML, ``include`` of base files, validation with one-line errors."""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from seamujoco.errors import InputError
+from seamujoco.scenario.schema import Scenario
+
+
+def _merge(base: dict, override: dict) -> dict:
+    """Tables merge key by key; any other value in ``override`` replaces the base's."""
+    out = dict(base)
+    for key, value in override.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def _read_toml(path: Path, chain: tuple[Path, ...] = ()) -> dict:
+    path = path.resolve()
+    if path in chain:
+        cycle = " -> ".join(p.name for p in (*chain, path))
+        raise InputError(f"{chain[-1].name}: include = {path.name!r}: includes form a cycle "
+                         f"({cycle})")
+    try:
+        with path.open("rb") as fh:
+            data = tomllib.load(fh)
+    except FileNotFoundError:
+        where = f"{chain[-1].name}: include" if chain else "scenario"
+        raise InputError(f"{where}: file not found: {path}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{path.name}: not valid TOML: {exc}") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot be read: {exc.strerror}") from None
+    includes = data.pop("include", [])
+    if isinstance(includes, str):
+        includes = [includes]
+    if not isinstance(includes, list) or not all(isinstance(i, str) for i in includes):
+        raise InputError(f"{path.name}: include = {includes!r}: must be a file name or a "
+                         "list of file names")
+    merged: dict = {}
+    for name in includes:
+        merged = _merge(merged, _read_toml(path.parent / name, (*chain, path)))
+    return _merge(merged, data)
+
+
+def _value_at(data: Any, loc: tuple) -> Any:
+    for part in loc:
+        try:
+            data = data[part]
+        except (KeyError, IndexError, TypeError):
+            return None
+    return data
+
+
+def _fields_of(model: type[BaseModel], loc: tuple) -> list[str] | None:
+    """The keys allowed in the table at ``loc``."""
+    for part in loc:
+        if isinstance(part, int):
+            continue
+        field = next((f for n, f in model.model_fields.items() if (f.alias or n) == part), None)
+        if field is None:
+            return None
+        ann = field.annotation
+        candidates = [ann, *getattr(ann, "__args__", ())]
+        sub = next((c for c in candidates if isinstance(c, type) and issubclass(c, BaseModel)),
+                   None)
+        if sub is None:
+            return None
+        model = sub
+    return [f.alias or n for n, f in model.model_fields.items()]
+
+
+def _fmt(value: Any) -> str:
+    if isinstance(value, float) and math.isnan(value):
+        return "nan"
+    if isinstance(value, str):
+        return repr(value)
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def format_validation_error(exc: ValidationError, data: dict, model: type[BaseModel]) -> str:
+    """One line: ``key = value: rule`` for the first problem (and how many more there are)."""
+    err = exc.errors()[0]
+    loc = tuple(err["loc"])
+    kind = err["type"]
+    msg = err["msg"]
+    if kind == "value_error" and msg.startswith("Value error, "):
+        # model-level rules are written as "key: rule"
+        msg = msg.removeprefix("Value error, ")
+        key, _, rule = msg.partition(": ")
+        path = (*loc, *key.split("."))
+        dotted = ".".join(str(p) for p in path)
+        value = _value_at(data, path)
+        text = f"{dotted}: {rule}" if value is None else f"{dotted} = {_fmt(value)}: {rule}"
+    else:
+        dotted = ".".join(str(p) for p in loc)
+        value = _value_at(data, loc)
+        if kind == "extra_forbidden":
+            allowed = _fields_of(model, loc[:-1])
+            rule = "unknown key" + (f" (allowed: {', '.join(allowed)})" if allowed else "")
+        elif kind == "missing":
+            rule = "required key is missing"
+        else:
+            rule = msg[0].lower() + msg[1:]
+        text = f"{dotted}: {rule}" if kind == "missing" else f"{dotted} = {_fmt(value)}: {rule}"
+    more = len(exc.errors()) - 1
+    if more:
+        text += f" (and {more} more problem{'s' if more > 1 else ''})"
+    return text
+
+
+def scenario_from_dict(data: dict, source: str = "scenario") -> Scenario:
+    """Validate a scenario given as a dict (as read from TOML); raises InputError."""
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as exc:
+        raise InputError(f"{source}: {format_validation_error(exc, data, Scenario)}") from None
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read, merge the includes of, and validate a scenario file; raises InputError."""
+    p = Path(path)
+    return scenario_from_dict(_read_toml(p), p.name)

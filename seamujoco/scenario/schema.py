@@ -1,0 +1,221 @@
+"""Validated, frozen descriptions of a scenario's environment tables.
+
+Scenario files are TOML; this module defines ``[constants]``, ``[sea]``, ``[current]`` and
+``[wind]`` (later parts of the scenario add their own tables). Validation is by pydantic:
+unknown keys, wrong types and out-of-range values are rejected with the key and the rule.
+
+Angles: fields whose names end in ``_deg`` are read in degrees and stored in radians, once,
+in the attribute of the same name ending ``_rad`` (``direction_deg`` -> ``direction_rad``).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from typing import Annotated, Literal
+
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
+
+Degrees = Annotated[float, Field(allow_inf_nan=False), AfterValidator(math.radians)]
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+
+
+class _Spec(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, validate_by_alias=True,
+                              validate_by_name=False, serialize_by_alias=False)
+
+
+class ConstantsSpec(_Spec):
+    """Specification level 0: the constants every model uses."""
+
+    g: Positive = 9.81
+    """Acceleration of gravity, m/s^2."""
+    rho_water: Positive = 1025.0
+    """Density of sea water, kg/m^3."""
+    rho_air: Positive = 1.225
+    """Density of air, kg/m^3."""
+    nu_water: Positive = 1.19e-6
+    """Kinematic viscosity of sea water, m^2/s."""
+
+
+class SeaSpec(_Spec):
+    """Specification level 3: the wave spectrum, spreading and realisation settings."""
+
+    spectrum: Literal["jonswap", "pierson_moskowitz", "torsethaugen", "table", "none"] = "jonswap"
+    hs_m: Positive | None = None
+    """Significant wave height Hs, m (parametric spectra)."""
+    tp_s: Positive | None = None
+    """Peak period Tp, s (parametric spectra)."""
+    gamma: Annotated[float, Field(ge=1, allow_inf_nan=False)] | None = None
+    """JONSWAP peak enhancement; default from DNV-RP-C205's Tp/sqrt(Hs) rule."""
+    table_omega_rad_s: list[Positive] | None = None
+    table_density_m2_s_rad: list[NonNegative] | None = None
+    direction_rad: Degrees = Field(0.0, alias="direction_deg")
+    """Mean direction the waves travel towards, anticlockwise from +x."""
+    spreading: Literal["none", "cos2", "cosn", "cos2s"] = "cos2"
+    spreading_exponent: Positive | None = None
+    """n of cos^n, or s of cos^2s."""
+    components: Annotated[int, Field(ge=1, le=10000)] = 24
+    discretisation: Literal["random", "random_in_bin", "equal_energy"] = "random"
+    direction_assignment: Literal["paper", "random"] = "paper"
+    omega_min_rad_s: Positive | None = None
+    omega_max_rad_s: Positive | None = None
+    water_depth_m: Annotated[float, Field(gt=0)] = math.inf
+    """Water depth, m; inf (the default) for deep water."""
+    stretching: Literal["wheeler", "vertical"] = "wheeler"
+
+    @model_validator(mode="after")
+    def _consistent(self) -> SeaSpec:
+        if self.spectrum in ("jonswap", "pierson_moskowitz", "torsethaugen"):
+            for key in ("hs_m", "tp_s"):
+                if getattr(self, key) is None:
+                    raise ValueError(f"{key}: required for spectrum {self.spectrum!r}")
+        if self.gamma is not None and self.spectrum != "jonswap":
+            raise ValueError(f"gamma: only used by the jonswap spectrum, not {self.spectrum!r}")
+        if self.spectrum == "table":
+            w, s = self.table_omega_rad_s, self.table_density_m2_s_rad
+            if w is None or s is None:
+                raise ValueError(
+                    "table_omega_rad_s: spectrum 'table' needs table_omega_rad_s and "
+                    "table_density_m2_s_rad")
+            if len(w) != len(s) or len(w) < 2:
+                raise ValueError("table_density_m2_s_rad: must have as many (>= 2) values "
+                                 "as table_omega_rad_s")
+            if any(b <= a for a, b in itertools.pairwise(w)):
+                raise ValueError("table_omega_rad_s: must be strictly increasing")
+            if max(s) <= 0:
+                raise ValueError("table_density_m2_s_rad: must hold some energy (a value > 0)")
+        if self.spreading in ("cosn", "cos2s") and self.spreading_exponent is None:
+            raise ValueError(f"spreading_exponent: required for spreading {self.spreading!r}")
+        if (self.omega_min_rad_s is not None and self.omega_max_rad_s is not None
+                and self.omega_min_rad_s >= self.omega_max_rad_s):
+            raise ValueError("omega_max_rad_s: must be greater than omega_min_rad_s")
+        return self
+
+
+class CurrentRow(_Spec):
+    """One row of a tabulated current profile."""
+
+    depth_m: NonNegative
+    speed_m_s: NonNegative
+    direction_rad: Degrees = Field(alias="direction_deg")
+
+
+class CurrentSpec(_Spec):
+    """Specification levels 1-2: the current profile (steady in time).
+
+    Profiles, with depth d = -z >= 0 and v0 the surface speed:
+    ``uniform`` v = v0; ``exponential`` v = v0 exp(-a d) (paper eq. 4, a = decay_per_m);
+    ``power`` v = v0 ((h - d)/h)^p (p = power_exponent, default 1/7, h the water depth);
+    ``table`` rows {depth_m, speed_m_s, direction_deg} interpolated linearly in depth
+    (speed, and direction along the shorter arc), held constant beyond the first and last.
+    """
+
+    profile: Literal["uniform", "exponential", "power", "table"] = "uniform"
+    speed_m_s: NonNegative = 0.0
+    direction_rad: Degrees = Field(0.0, alias="direction_deg")
+    """Direction the current flows towards, anticlockwise from +x."""
+    decay_per_m: NonNegative = 0.0
+    power_exponent: Positive = 1.0 / 7.0
+    table: list[CurrentRow] | None = None
+    """Rows {depth_m, speed_m_s, direction_deg}, depth increasing from the surface."""
+
+    @model_validator(mode="after")
+    def _consistent(self) -> CurrentSpec:
+        if self.profile == "table":
+            if not self.table:
+                raise ValueError("table: profile 'table' needs rows {depth_m, speed_m_s, "
+                                 "direction_deg}")
+            depths = [r.depth_m for r in self.table]
+            if any(b <= a for a, b in itertools.pairwise(depths)):
+                raise ValueError("table: depth_m must be strictly increasing")
+        elif self.table is not None:
+            raise ValueError(f"table: only used by profile 'table', not {self.profile!r}")
+        return self
+
+
+class WindSpec(_Spec):
+    """Specification levels 1-2: the mean wind, its height profile and its gusts.
+
+    ``speed_m_s`` is the 1-hour mean speed at ``reference_height_m`` (10 m by default).
+    Profiles: ``uniform``; ``power`` U(z) = U_ref (z / z_ref)^alpha; ``npd`` (ISO 19901-1,
+    DNV-RP-C205 §2.3.2.12) U(z) = U0 (1 + C ln(z/10)), C = 0.0573 sqrt(1 + 0.148 U0), with U0
+    the speed at 10 m. Gusts along the mean direction from the ``npd`` (Frøya) or
+    ``kaimal`` spectrum, realised as a Fourier series.
+    """
+
+    speed_m_s: NonNegative = 0.0
+    direction_rad: Degrees = Field(0.0, alias="direction_deg")
+    """Direction the wind blows towards, anticlockwise from +x."""
+    reference_height_m: Positive = 10.0
+    profile: Literal["uniform", "power", "npd"] = "npd"
+    power_exponent: Positive = 0.12
+    gust_spectrum: Literal["none", "npd", "kaimal"] = "none"
+    turbulence_intensity: Annotated[float, Field(gt=0, le=1)] = 0.10
+    """Kaimal: sigma_u / U(z)."""
+    length_scale_m: Positive | None = None
+    """Kaimal integral length scale; default IEC 61400-1: 5.67 z below 60 m, 340.2 m above."""
+    gust_components: Annotated[int, Field(ge=1, le=100000)] = 200
+    gust_frequency_min_hz: Positive = 1.0 / 3600.0
+    gust_frequency_max_hz: Positive = 0.5
+
+    @model_validator(mode="after")
+    def _consistent(self) -> WindSpec:
+        if self.gust_frequency_min_hz >= self.gust_frequency_max_hz:
+            raise ValueError("gust_frequency_max_hz: must be greater than gust_frequency_min_hz")
+        if self.profile == "npd" and self.reference_height_m != 10.0:
+            raise ValueError("reference_height_m: the npd profile is defined from the 10 m speed")
+        if self.gust_spectrum == "npd" and self.reference_height_m != 10.0:
+            raise ValueError("reference_height_m: the npd gust spectrum is defined from the "
+                             "10 m speed")
+        return self
+
+
+class EnvironmentSpec(_Spec):
+    """Everything the one shared Environment is realised from."""
+
+    seed: Annotated[int, Field(ge=0)] = 0
+    constants: ConstantsSpec = ConstantsSpec()
+    sea: SeaSpec = SeaSpec(spectrum="none")
+    current: CurrentSpec = CurrentSpec()
+    wind: WindSpec = WindSpec()
+
+    @model_validator(mode="after")
+    def _consistent(self) -> EnvironmentSpec:
+        if self.current.profile == "power" and math.isinf(self.sea.water_depth_m):
+            raise ValueError("current.profile: 'power' needs a finite sea.water_depth_m")
+        if self.current.profile == "table" and self.current.table:
+            deepest = self.current.table[-1].depth_m
+            if deepest > self.sea.water_depth_m:
+                raise ValueError(f"current.table: deepest row {deepest} m is below the "
+                                 f"seabed (sea.water_depth_m = {self.sea.water_depth_m})")
+        return self
+
+
+class Scenario(EnvironmentSpec):
+    """A scenario file. This part defines the environment tables; the run's tables
+    (vessel, crane, payload, DP, solver, schedule) join it as they are built."""
+
+    title: str = ""
+
+
+def to_input_dict(spec: BaseModel) -> dict:
+    """The specification as a scenario file would write it: keys as in the file, degrees
+    in ``_deg`` fields, unset optional values left out. ``model_validate`` of the result
+    gives back an equal specification."""
+    out: dict = {}
+    for name, field in type(spec).model_fields.items():
+        value = getattr(spec, name)
+        key = field.alias or name
+        if isinstance(value, BaseModel):
+            out[key] = to_input_dict(value)
+        elif isinstance(value, list) and value and isinstance(value[0], BaseModel):
+            out[key] = [to_input_dict(v) for v in value]
+        elif value is None or (isinstance(value, float) and math.isinf(value)):
+            continue  # unset, or the default deep water
+        elif key.endswith("_deg"):
+            out[key] = math.degrees(value)
+        else:
+            out[key] = value
+    return out
