@@ -111,7 +111,8 @@ def format_validation_error(exc: ValidationError, data: dict, model: type[BaseMo
         elif kind == "missing":
             rule = "required key is missing"
         else:
-            rule = msg[0].lower() + msg[1:]
+            rule = msg.replace("Input should be ", "must be ")
+            rule = rule[0].lower() + rule[1:]
         text = f"{dotted}: {rule}" if kind == "missing" else f"{dotted} = {_fmt(value)}: {rule}"
     more = len(exc.errors()) - 1
     if more:

@@ -1,0 +1,128 @@
+"""The shared Environment: immutability, fingerprint, exchange with external models."""
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from seamujoco import Environment
+from seamujoco.environment import SpecLevel
+
+SPEC = {
+    "seed": 21,
+    "constants": {"g": 9.81, "rho_water": 1025.0},
+    "sea": {"hs_m": 2.5, "tp_s": 10.0, "direction_deg": 15.0, "water_depth_m": 150.0},
+    "current": {"profile": "exponential", "speed_m_s": 0.5, "decay_per_m": 0.03},
+    "wind": {"speed_m_s": 5.0, "direction_deg": 40.0, "gust_spectrum": "npd"},
+}
+
+
+def test_fingerprint_is_the_same_in_another_process():
+    here = Environment.realise(SPEC).fingerprint()
+    code = ("import json, sys; from seamujoco import Environment; "
+            "print(Environment.realise(json.loads(sys.argv[1])).fingerprint())")
+    out = subprocess.run([sys.executable, "-c", code, json.dumps(SPEC)], capture_output=True,
+                         text=True, check=True)
+    assert out.stdout.strip() == here
+    assert len(here) == 64 and int(here, 16) >= 0
+
+
+CHANGES = [
+    ("seed", 22),
+    ("constants.g", 9.80665), ("constants.rho_water", 1026.0), ("constants.rho_air", 1.2),
+    ("constants.nu_water", 1.2e-6),
+    ("sea.hs_m", 2.6), ("sea.tp_s", 10.5), ("sea.gamma", 2.0), ("sea.direction_deg", 16.0),
+    ("sea.spreading", "cos2s"), ("sea.components", 25), ("sea.water_depth_m", 151.0),
+    ("sea.stretching", "vertical"), ("sea.discretisation", "equal_energy"),
+    ("current.speed_m_s", 0.6), ("current.decay_per_m", 0.04), ("current.direction_deg", 1.0),
+    ("wind.speed_m_s", 5.5), ("wind.direction_deg", 41.0), ("wind.gust_spectrum", "kaimal"),
+]
+
+
+def with_change(key, value):
+    spec = json.loads(json.dumps(SPEC))
+    if "." in key:
+        table, field = key.split(".")
+        spec[table][field] = value
+        if field == "spreading" and value == "cos2s":
+            spec[table]["spreading_exponent"] = 8.0
+    else:
+        spec[key] = value
+    return spec
+
+
+def test_every_input_changes_the_fingerprint():
+    base = Environment.realise(SPEC).fingerprint()
+    seen = {base}
+    for key, value in CHANGES:
+        fp = Environment.realise(with_change(key, value)).fingerprint()
+        assert fp not in seen, key
+        seen.add(fp)
+
+
+def test_fingerprint_covers_each_component_value():
+    env = Environment.realise(SPEC)
+    d = env.to_dict()
+    for name in ("amplitude_m", "omega_rad_s", "direction_rad", "phase_rad"):
+        tampered = json.loads(json.dumps(d))
+        tampered["waves"][name][5] = math.nextafter(tampered["waves"][name][5], math.inf)
+        tampered.pop("fingerprint")
+        assert Environment.from_dict(tampered).fingerprint() != env.fingerprint()
+
+
+def test_json_round_trip_is_exact_and_verified():
+    env = Environment.realise(SPEC)
+    back = Environment.from_json(env.to_json())
+    assert back.fingerprint() == env.fingerprint()
+    for name in ("amplitude", "omega", "direction", "phase", "wavenumber"):
+        np.testing.assert_array_equal(getattr(back.waves, name), getattr(env.waves, name))
+    pts = np.array([[3.0, -4.0, -2.0], [10.0, 2.0, 5.0]])
+    for a, b in zip(back.kinematics(pts, 12.0), env.kinematics(pts, 12.0), strict=True):
+        np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(back.wind_velocity(pts, 7.0), env.wind_velocity(pts, 7.0))
+    np.testing.assert_array_equal(back.current_velocity(pts), env.current_velocity(pts))
+    bad = json.loads(env.to_json())
+    bad["waves"]["phase_rad"][0] += 0.1
+    with pytest.raises(ValueError, match="fingerprint"):
+        Environment.from_dict(bad)
+
+
+def test_deep_water_round_trips():
+    env = Environment.realise({"sea": {"hs_m": 1.0, "tp_s": 6.0}})
+    assert math.isinf(env.water_depth)
+    back = Environment.from_json(env.to_json())
+    assert math.isinf(back.water_depth) and back.fingerprint() == env.fingerprint()
+
+
+def test_environment_is_immutable():
+    env = Environment.realise(SPEC)
+    with pytest.raises(AttributeError):
+        env.waves = None
+    with pytest.raises(ValueError):
+        env.waves.amplitude[0] = 1.0
+    with pytest.raises(ValueError):
+        env.wind.gust_phase[0] = 1.0
+
+
+def test_models_declare_level_and_fingerprint():
+    env = Environment.realise(SPEC)
+    decl = env.declare("payload", SpecLevel.WAVES)
+    assert decl.level == 3 and decl.fingerprint == env.fingerprint()
+    assert env.declare("dp", 0).level is SpecLevel.CONSTANTS
+
+
+def test_calm_sea_has_no_components_and_zero_kinematics():
+    env = Environment.realise({"sea": {"spectrum": "none"}})
+    assert len(env.waves) == 0
+    kin = env.kinematics(np.array([[0.0, 0.0, -3.0]]), 5.0)
+    assert np.all(kin.velocity == 0) and np.all(kin.dynamic_pressure == 0)
+    assert env.elevation(1.0, 2.0, 3.0) == 0.0
+
+
+def test_description_records_the_input_in_degrees():
+    env = Environment.realise(SPEC)
+    assert env.description["input"]["sea"]["direction_deg"] == pytest.approx(15.0)
+    assert env.description["seed"] == 21

@@ -1,0 +1,144 @@
+"""Scenario files and the ``seamujoco sea`` command: loading, includes, degrees, and the
+one-line errors for bad input (exit code 2, no traceback)."""
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from seamujoco import Environment, load_scenario
+from seamujoco.cli import main
+from seamujoco.errors import InputError
+
+ROOT = Path(__file__).resolve().parents[1]
+QUICK = ROOT / "scenarios" / "quick.toml"
+
+GOOD = """
+seed = 3
+[sea]
+hs_m = 2.0
+tp_s = 8.0
+direction_deg = 90.0
+"""
+
+
+def write(tmp_path, text, name="s.toml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def test_quick_scenario_loads():
+    sc = load_scenario(QUICK)
+    assert sc.sea.hs_m == 1.0 and sc.sea.tp_s == 7.0 and sc.seed == 7
+    assert sc.current.direction_rad == pytest.approx(math.radians(30.0))
+
+
+def test_degrees_are_converted_once_at_load(tmp_path):
+    sc = load_scenario(write(tmp_path, GOOD))
+    assert sc.sea.direction_rad == pytest.approx(math.pi / 2, rel=1e-15)
+
+
+def test_include_merges_tables_and_the_variant_wins(tmp_path):
+    write(tmp_path, GOOD + "[current]\nspeed_m_s = 0.4\n", "base.toml")
+    variant = write(tmp_path, 'include = "base.toml"\n[sea]\nhs_m = 3.5\n', "variant.toml")
+    sc = load_scenario(variant)
+    assert sc.sea.hs_m == 3.5 and sc.sea.tp_s == 8.0 and sc.current.speed_m_s == 0.4
+
+
+def test_include_cycle_and_missing_file_are_input_errors(tmp_path):
+    write(tmp_path, 'include = "b.toml"\n', "a.toml")
+    write(tmp_path, 'include = "a.toml"\n', "b.toml")
+    with pytest.raises(InputError, match="cycle"):
+        load_scenario(tmp_path / "a.toml")
+    with pytest.raises(InputError, match="not found"):
+        load_scenario(write(tmp_path, 'include = "nothere.toml"\n', "c.toml"))
+
+
+BAD = [
+    ("[sea]\nhs_m = -1.0\ntp_s = 8.0\n", "sea.hs_m = -1.0", "greater than 0"),
+    ("[sea]\nhs_m = 0.0\ntp_s = 8.0\n", "sea.hs_m = 0.0", "greater than 0"),
+    ("[sea]\nhs_m = 1.0\ntp_s = -3.0\n", "sea.tp_s = -3.0", "greater than 0"),
+    ("[sea]\nhs_m = 1.0\ntp_s = 8.0\ngamma = 0.5\n", "sea.gamma = 0.5", "greater than or equal to 1"),
+    ("[sea]\nhs_m = 1.0\ntp_s = 8.0\ncomponents = 0\n", "sea.components = 0",
+     "must be greater than or equal to 1"),
+    ("[sea]\nhs_m = 1.0\ntp_s = 8.0\nwater_depth_m = 0.0\n", "sea.water_depth_m = 0.0", "greater than 0"),
+    ("[sea]\nhs_m = nan\ntp_s = 8.0\n", "sea.hs_m = nan", "finite"),
+    ("[sea]\nhs_m = 1.0\ntp_s = 8.0\nwater_depth_m = nan\n", "sea.water_depth_m = nan", "greater than 0"),
+    ("[sea]\nhs = 1.0\n", "sea.hs", "unknown key"),
+    ("[waves]\nhs_m = 1.0\n", "waves", "unknown key"),
+    ("[sea]\nhs_m = \"big\"\ntp_s = 8.0\n", "sea.hs_m = 'big'", "valid number"),
+    ("[sea]\ntp_s = 8.0\n", "sea.hs_m", "required for spectrum 'jonswap'"),
+    ("[sea]\nhs_m = 1.0\ntp_s = 8.0\nspectrum = \"bretschneider\"\n", "sea.spectrum = 'bretschneider'",
+     "jonswap"),
+    ("[sea]\nhs_m = 1.0\ntp_s = 8.0\nspreading = \"cos2s\"\n", "sea.spreading_exponent",
+     "required"),
+    ("[current]\nprofile = \"power\"\nspeed_m_s = 1.0\n", "current.profile = 'power'",
+     "finite sea.water_depth_m"),
+    ("[wind]\nspeed_m_s = -2.0\n", "wind.speed_m_s = -2.0", "greater than or equal to 0"),
+    ("seed = -1\n", "seed = -1", "greater than or equal to 0"),
+    ("[constants]\ng = 0\n", "constants.g = 0", "greater than 0"),
+    ("[sea\nhs_m = 1\n", "not valid TOML", ""),
+]
+
+
+@pytest.mark.parametrize("text,where,rule", BAD)
+def test_bad_input_is_one_line_naming_key_value_and_rule(tmp_path, capsys, text, where, rule):
+    path = write(tmp_path, text)
+    assert main(["sea", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("seamujoco: error: ")
+    assert where in err and rule in err
+    assert "Traceback" not in err
+
+
+def test_bad_input_from_the_console_script_exits_2_without_traceback(tmp_path):
+    path = write(tmp_path, "[sea]\nhs_m = -1.0\ntp_s = 7.0\n")
+    out = subprocess.run([sys.executable, "-m", "seamujoco", "sea", str(path)],
+                         capture_output=True, text=True)
+    assert out.returncode == 2
+    assert out.stderr.strip().count("\n") == 0 and "sea.hs_m = -1.0" in out.stderr
+    assert "Traceback" not in out.stderr
+    missing = subprocess.run([sys.executable, "-m", "seamujoco", "sea", "nothere.toml"],
+                             capture_output=True, text=True)
+    assert missing.returncode == 2 and "not found" in missing.stderr
+
+
+def test_bad_command_line_values_exit_2(tmp_path, capsys):
+    assert main(["sea", str(QUICK), "--seed", "minus"]) == 2
+    assert "--seed" in capsys.readouterr().err
+    assert main(["sea", str(QUICK), "--plot", str(tmp_path / "x.jpg")]) == 2
+    assert "--plot" in capsys.readouterr().err
+    assert main(["nonsense"]) == 2
+
+
+def test_sea_command_prints_the_realisation(capsys):
+    assert main(["sea", str(QUICK)]) == 0
+    out = capsys.readouterr().out
+    env = Environment.realise(load_scenario(QUICK))
+    assert env.fingerprint() in out
+    assert "target    jonswap: Hs 1.000 m, Tp 7.00 s" in out
+    assert f"Hs {env.waves.hs:.3f} m" in out
+    table = [line for line in out.splitlines() if line.strip()[:3].strip().isdigit()]
+    assert len(table) == 24
+    first = table[0].split()
+    assert float(first[1]) == pytest.approx(env.waves.amplitude[0], abs=1e-4)
+
+
+def test_sea_json_hands_over_the_identical_realisation(capsys):
+    assert main(["sea", str(QUICK), "--json", "--seed", "99"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    env = Environment.from_dict(data["environment"])
+    assert env.fingerprint() == Environment.realise(load_scenario(QUICK), seed=99).fingerprint()
+    assert data["summary"]["realised"]["hs_m"] == pytest.approx(env.waves.hs)
+    assert data["summary"]["target"]["hs_m"] == pytest.approx(1.0, rel=1e-3)
+
+
+def test_sea_plot_writes_a_png(tmp_path, capsys):
+    png = tmp_path / "sea.png"
+    assert main(["sea", str(QUICK), "--plot", str(png)]) == 0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert png.stat().st_size > 20_000
