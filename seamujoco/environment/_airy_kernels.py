@@ -98,13 +98,17 @@ def kinematics_kernel(
     n = points.shape[0]
     ncomp = amp.shape[0]
     pow2_neg = _POW2_NEG
+    x = np.empty(n)  # contiguous copies: the strided (N, 3) reads would block vectorising
+    y = np.empty(n)
     for i in range(n):
         zeta[i] = 0.0
+        x[i] = points[i, 0]
+        y[i] = points[i, 1]
     for j in range(ncomp):
         wt = omega[j] * t - phase[j]
         a, kxj, kyj = amp[j], kx[j], ky[j]
         for i in range(n):
-            s, c = _sincos(wt - kxj * points[i, 0] - kyj * points[i, 1])
+            s, c = _sincos(wt - kxj * x[i] - kyj * y[i])
             sin_buf[j, i] = s
             cos_buf[j, i] = c
             zeta[i] += a * s
