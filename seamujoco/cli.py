@@ -11,6 +11,8 @@ import math
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from seamujoco.errors import InputError
 
 
@@ -129,6 +131,32 @@ def _cmd_sea(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_hull_build(args: argparse.Namespace) -> int:
+    from seamujoco.hydro import bem
+    from seamujoco.hydro.vessel import default_database_path, vessel_data
+    from seamujoco.scenario import Scenario, load_scenario
+
+    scenario = load_scenario(args.scenario) if args.scenario else Scenario()
+    c = scenario.constants
+    depth = scenario.sea.water_depth_m if args.finite_depth else math.inf
+    data = vessel_data(scenario.vessel, c.rho_water, c.g, load_database=False)
+    out = Path(args.out) if args.out else default_database_path(scenario.vessel.hull)
+    omegas = bem.default_frequencies()
+    if args.frequencies:
+        lo, hi, n = args.frequencies
+        omegas = np.linspace(lo, hi, int(n))
+    headings = np.radians(np.arange(0.0, 360.0, args.heading_step_deg))
+    body = bem.capytaine_body(data.mesh.vertices, data.mesh.faces, data.centre_of_gravity)
+    print(f"Capytaine: {body.mesh.nb_faces} wetted panels (+{body.lid_mesh.nb_faces} lid), "
+          f"{len(omegas)} frequencies, {len(headings)} headings, depth {depth:g} m")
+    ds = bem.solve(body, omegas, headings, depth, c.rho_water, c.g, progress=sys.stdout.isatty())
+    attrs = {**data.geometry_attrs(), "mass_kg": data.mass, "panel_size_m": scenario.vessel.panel_size_m,
+             "conventions": bem.__doc__.split("Conventions")[1].strip()}
+    bem.save(ds, out, attrs)
+    print(f"written {out}")
+    return 0
+
+
 def _seed(text: str) -> int:
     try:
         value = int(text)
@@ -153,6 +181,19 @@ def build_parser() -> argparse.ArgumentParser:
     sea.add_argument("--plot", metavar="FILE.png", help="draw spectrum and elevation")
     sea.add_argument("--seed", type=_seed, help="override the scenario's seed")
     sea.set_defaults(func=_cmd_sea)
+
+    hull = sub.add_parser("hull", help="the vessel's hydrodynamic database")
+    hull_sub = hull.add_subparsers(dest="hull_command", required=True, parser_class=_Parser)
+    build = hull_sub.add_parser("build", help="compute the BEM database with Capytaine")
+    build.add_argument("scenario", nargs="?", help="scenario whose [vessel] to use (default: "
+                       "the paper's barge)")
+    build.add_argument("--out", help="NetCDF file (default: assets/hydro/<hull>_barge.nc)")
+    build.add_argument("--frequencies", nargs=3, type=float, metavar=("MIN", "MAX", "N"),
+                       help="omega range in rad/s and count (default 0.05 to 4 every 0.05)")
+    build.add_argument("--heading-step-deg", type=float, default=15.0)
+    build.add_argument("--finite-depth", action="store_true",
+                       help="use the scenario's water depth instead of deep water")
+    build.set_defaults(func=_cmd_hull_build)
     return parser
 
 

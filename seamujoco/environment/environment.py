@@ -22,7 +22,7 @@ import numpy as np
 from seamujoco.conventions import rng_for
 from seamujoco.environment.current import CurrentField
 from seamujoco.environment.realisation import TargetSpectrum, default_band, realise_components
-from seamujoco.environment.waves import Kinematics, WaveComponents, WaveField
+from seamujoco.environment.waves import Kinematics, WaveComponents, WaveField, wavenumber
 from seamujoco.environment.wind import WindField
 
 FORMAT = "seamujoco.environment/1"
@@ -138,11 +138,16 @@ class Environment:
         if sea.omega_min_rad_s is not None or sea.omega_max_rad_s is not None:
             default = default_band(target) if sea.spectrum != "none" else (0.0, 0.0)
             band = (sea.omega_min_rad_s or default[0], sea.omega_max_rad_s or default[1])
-        waves = realise_components(
-            target, count=sea.components, mean_direction=sea.direction_rad,
-            spreading_kind=sea.spreading, spreading_exponent=sea.spreading_exponent,
-            method=sea.discretisation, assignment=sea.direction_assignment, band=band,
-            depth=depth, g=constants.g, rng=rng_for(seed, "waves"))
+        if sea.spectrum == "regular":
+            omega = 2.0 * math.pi / sea.wave_period_s
+            waves = WaveComponents([sea.wave_height_m / 2.0], [omega], [sea.direction_rad],
+                                   [sea.phase_rad], [0.0], wavenumber(omega, depth, constants.g)[None])
+        else:
+            waves = realise_components(
+                target, count=sea.components, mean_direction=sea.direction_rad,
+                spreading_kind=sea.spreading, spreading_exponent=sea.spreading_exponent,
+                method=sea.discretisation, assignment=sea.direction_assignment, band=band,
+                depth=depth, g=constants.g, rng=rng_for(seed, "waves"))
 
         cur = spec.current
         rows = cur.table or []
@@ -197,7 +202,7 @@ class Environment:
     def target_spectrum(self) -> TargetSpectrum | None:
         """The spectrum the waves were realised from, when the description carries it."""
         sea = self.description.get("input", {}).get("sea")
-        if not sea:
+        if not sea or sea.get("spectrum") == "regular":
             return None
         return TargetSpectrum(sea.get("spectrum", "jonswap"), sea.get("hs_m"), sea.get("tp_s"),
                               sea.get("gamma"), tuple(sea.get("table_omega_rad_s", ())),

@@ -224,7 +224,10 @@ class WaveField:
 
 
 def peak_period_of_components(components: WaveComponents) -> float:
-    """Period (s) of the component with the highest spectral density a^2 / (2 d omega)."""
+    """Period (s) of the component with the highest spectral density a^2 / (2 d omega)
+    (of the largest component when the components carry no bandwidth: regular waves)."""
+    if np.any(components.bandwidth <= 0):
+        return float(2.0 * math.pi / components.omega[int(np.argmax(components.amplitude))])
     density = components.amplitude**2 / (2.0 * components.bandwidth)
     return float(2.0 * math.pi / components.omega[int(np.argmax(density))])
 

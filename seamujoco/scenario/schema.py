@@ -42,13 +42,20 @@ class ConstantsSpec(_Spec):
 class SeaSpec(_Spec):
     """Specification level 3: the wave spectrum, spreading and realisation settings."""
 
-    spectrum: Literal["jonswap", "pierson_moskowitz", "torsethaugen", "table", "none"] = "jonswap"
+    spectrum: Literal["jonswap", "pierson_moskowitz", "torsethaugen", "table", "regular",
+                      "none"] = "jonswap"
     hs_m: Positive | None = None
     """Significant wave height Hs, m (parametric spectra)."""
     tp_s: Positive | None = None
     """Peak period Tp, s (parametric spectra)."""
     gamma: Annotated[float, Field(ge=1, allow_inf_nan=False)] | None = None
     """JONSWAP peak enhancement; default from DNV-RP-C205's Tp/sqrt(Hs) rule."""
+    wave_height_m: Positive | None = None
+    """Regular wave: crest-to-trough height H, m (amplitude H/2)."""
+    wave_period_s: Positive | None = None
+    """Regular wave: period, s."""
+    phase_rad: Degrees = Field(0.0, alias="phase_deg")
+    """Regular wave: eps in zeta = H/2 sin(omega t - k.x - eps)."""
     table_omega_rad_s: list[Positive] | None = None
     table_density_m2_s_rad: list[NonNegative] | None = None
     direction_rad: Degrees = Field(0.0, alias="direction_deg")
@@ -71,6 +78,10 @@ class SeaSpec(_Spec):
             for key in ("hs_m", "tp_s"):
                 if getattr(self, key) is None:
                     raise ValueError(f"{key}: required for spectrum {self.spectrum!r}")
+        if self.spectrum == "regular":
+            for key in ("wave_height_m", "wave_period_s"):
+                if getattr(self, key) is None:
+                    raise ValueError(f"{key}: required for spectrum 'regular'")
         if self.gamma is not None and self.spectrum != "jonswap":
             raise ValueError(f"gamma: only used by the jonswap spectrum, not {self.spectrum!r}")
         if self.spectrum == "table":
@@ -172,6 +183,98 @@ class WindSpec(_Spec):
         return self
 
 
+Vector3 = Annotated[list[Annotated[float, Field(allow_inf_nan=False)]],
+                    Field(min_length=3, max_length=3)]
+
+
+class CoefficientRow(_Spec):
+    """Load coefficients at one relative flow angle (the direction the relative flow travels
+    towards, in the vessel frame, anticlockwise from the bow)."""
+
+    angle_rad: Degrees = Field(alias="angle_deg")
+    cx: float
+    cy: float
+    cn: float
+
+
+class FlowLoadSpec(_Spec):
+    """Wind or current load on the hull from coefficients and projected areas:
+
+        F_x = 1/2 rho V^2 A_front C_x(alpha),  F_y = 1/2 rho V^2 A_lat C_y(alpha),
+        M_z = 1/2 rho V^2 A_lat L C_n(alpha)
+
+    with V and alpha the speed and direction of the flow relative to the hull. Without a
+    ``table``, C_x = cx cos(alpha), C_y = cy sin(alpha), C_n = cn sin(2 alpha).
+    Unset areas default to the hull's projected areas above (wind) or below (current) the
+    waterline; ``height_m`` is where the flow speed is taken (above the waterline for wind,
+    below it, as a positive depth, for current).
+    """
+
+    frontal_area_m2: Positive | None = None
+    lateral_area_m2: Positive | None = None
+    height_m: NonNegative | None = None
+    cx: float = 1.0
+    cy: float = 1.0
+    cn: float = 0.05
+    table: list[CoefficientRow] | None = None
+
+    @model_validator(mode="after")
+    def _angles(self) -> FlowLoadSpec:
+        if self.table is not None:
+            if len(self.table) < 2:
+                raise ValueError("table: needs at least two rows")
+            angles = [r.angle_rad for r in self.table]
+            if any(b <= a for a, b in zip(angles, angles[1:], strict=False)):
+                raise ValueError("table: angle_deg must be strictly increasing")
+        return self
+
+
+class VesselSpec(_Spec):
+    """The vessel: hull shape and size, mass properties, hydrodynamic database, damping.
+
+    Body frame: x forward, y to port, z up, origin midship on the centreline at the calm
+    waterline; ``centre_of_gravity_m`` and ``named_points`` are given in it.
+    """
+
+    hull: Literal["box", "ship"] = "box"
+    length_m: Positive = 36.25
+    beam_m: Positive = 9.6
+    depth_m: Positive = 2.7
+    mass_kg: Positive = 574_000.0
+    centre_of_gravity_m: Vector3 | None = None
+    """Default: above the centre of buoyancy, at the waterline (z = 0)."""
+    radii_of_gyration_m: Vector3 | None = None
+    """Default: 0.35 B, 0.25 L, 0.26 L (typical of barges)."""
+    bilge_radius_m: NonNegative | None = None
+    bow_rake_fraction: Annotated[float, Field(ge=0, le=0.5)] | None = None
+    bow_rake_height_m: NonNegative | None = None
+    panel_size_m: Positive = 1.0
+    database: str | None = None
+    """Hydrodynamic database (NetCDF from ``seamujoco hull build``); default: the one shipped
+    in assets/ for the paper's box barge."""
+    roll_damping_ratio: Annotated[float, Field(ge=0, lt=1)] = 0.05
+    """Linear viscous roll damping as a fraction of critical."""
+    roll_damping_quadratic: NonNegative = 0.0
+    """Quadratic roll damping B44q in M = -B44q |p| p, N m s^2."""
+    radiation_order: Annotated[int, Field(ge=2, le=20, multiple_of=2)] = 12
+    """Highest (even) order of each state-space radiation fit."""
+    wind: FlowLoadSpec = FlowLoadSpec(cx=0.8, cy=0.9, cn=0.05)
+    current: FlowLoadSpec = FlowLoadSpec(cx=1.0, cy=1.0, cn=0.05)
+    named_points: dict[str, Vector3] = {}
+    initial_position_m: Annotated[list[float], Field(min_length=2, max_length=2)] = [0.0, 0.0]
+    initial_heading_rad: Degrees = Field(0.0, alias="initial_heading_deg")
+
+    @model_validator(mode="after")
+    def _shape(self) -> VesselSpec:
+        if self.hull == "box":
+            for key in ("bilge_radius_m", "bow_rake_fraction", "bow_rake_height_m"):
+                if getattr(self, key):
+                    raise ValueError(f"{key}: only for hull 'ship'")
+        if self.depth_m >= self.length_m or self.beam_m >= self.length_m:
+            raise ValueError("length_m: must exceed the beam and the depth")
+        return self
+
+
 class EnvironmentSpec(_Spec):
     """Everything the one shared Environment is realised from."""
 
@@ -194,10 +297,11 @@ class EnvironmentSpec(_Spec):
 
 
 class Scenario(EnvironmentSpec):
-    """A scenario file. This part defines the environment tables; the run's tables
-    (vessel, crane, payload, DP, solver, schedule) join it as they are built."""
+    """A scenario file. This part defines the environment tables and the vessel; the run's
+    tables (crane, payload, DP, solver, schedule) join it as they are built."""
 
     title: str = ""
+    vessel: VesselSpec = VesselSpec()
 
 
 def to_input_dict(spec: BaseModel) -> dict:

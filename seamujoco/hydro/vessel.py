@@ -1,0 +1,141 @@
+"""The vessel's data assembled from its specification: geometry, mesh, mass properties,
+hydrostatics and the hydrodynamic database."""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from scipy import optimize
+
+from seamujoco.errors import InputError
+from seamujoco.hydro.bem import HydroDatabase
+from seamujoco.hydro.hull import HullGeometry, box_draft, hull_mesh
+from seamujoco.hydro.hydrostatics import Hydrostatics, hydrostatics
+
+#: Ship-shaped defaults: bilge radius, rake fraction and rake height (m, -, m).
+SHIP_DEFAULTS = (1.2, 0.15, 1.2)
+#: Attributes a database must share with the vessel it is used for.
+GEOMETRY_KEYS = ("hull", "length_m", "beam_m", "depth_m", "draft_m", "bilge_radius_m",
+                 "bow_rake_fraction", "bow_rake_height_m")
+
+
+def assets_dir() -> Path:
+    """The repository's assets/ folder (or $SEAMUJOCO_ASSETS)."""
+    env = os.environ.get("SEAMUJOCO_ASSETS")
+    return Path(env) if env else Path(__file__).resolve().parents[2] / "assets"
+
+
+def default_database_path(hull: str) -> Path:
+    return assets_dir() / "hydro" / f"{hull}_barge.nc"
+
+
+@dataclass(frozen=True, eq=False)
+class VesselData:
+    """Everything the hull model needs, in SI units and the vessel body frame.
+
+    mass (kg), centre_of_gravity (3,) m, inertia (3,) kg m^2 about the centre of gravity
+    (principal axes along the body axes), geometry, mesh (closed trimesh), hydrostatics,
+    database (None when not loaded), spec (the VesselSpec it came from).
+    """
+
+    spec: object
+    geometry: HullGeometry
+    mesh: trimesh.Trimesh
+    mass: float
+    centre_of_gravity: np.ndarray
+    inertia: np.ndarray
+    hydrostatics: Hydrostatics
+    database: HydroDatabase | None
+
+    def geometry_attrs(self) -> dict:
+        g = self.geometry
+        return {"hull": self.spec.hull, "length_m": g.length, "beam_m": g.beam,
+                "depth_m": g.depth, "draft_m": g.draft, "bilge_radius_m": g.bilge_radius,
+                "bow_rake_fraction": g.bow_rake_fraction, "bow_rake_height_m": g.bow_rake_height}
+
+
+def _geometry(spec, rho: float) -> HullGeometry:
+    L, B, D = spec.length_m, spec.beam_m, spec.depth_m
+    if spec.hull == "box":
+        draft = box_draft(spec.mass_kg, L, B, rho)
+        if draft >= D:
+            raise InputError(f"vessel.mass_kg = {spec.mass_kg:g}: a box of {L} x {B} m sinks "
+                             f"deeper than its depth {D} m (draft {draft:.2f} m)")
+        return HullGeometry(L, B, D, draft)
+    r, frac, rake = (v if v is not None else d for v, d in zip(
+        (spec.bilge_radius_m, spec.bow_rake_fraction, spec.bow_rake_height_m), SHIP_DEFAULTS,
+        strict=True))
+    target = spec.mass_kg / rho
+
+    def excess(draft: float) -> float:
+        geom = HullGeometry(L, B, D, draft, r, frac, rake)
+        mesh = hull_mesh(geom, spec.panel_size_m)
+        return hydrostatics(mesh, spec.mass_kg, np.zeros(3), rho).volume - target
+
+    lo, hi = 0.05 * D, 0.98 * D
+    if excess(hi) < 0:
+        raise InputError(f"vessel.mass_kg = {spec.mass_kg:g}: the ship-shaped hull sinks "
+                         f"deeper than its depth {D} m")
+    draft = optimize.brentq(excess, lo, hi, xtol=1e-6)
+    return HullGeometry(L, B, D, draft, r, frac, rake)
+
+
+def vessel_data(spec, rho: float = 1025.0, g: float = 9.81, water_depth: float = math.inf,
+                load_database: bool = True, base_dir: Path | None = None) -> VesselData:
+    """Assemble the vessel of a :class:`~seamujoco.scenario.schema.VesselSpec`."""
+    geom = _geometry(spec, rho)
+    mesh = hull_mesh(geom, spec.panel_size_m)
+    hs0 = hydrostatics(mesh, spec.mass_kg, np.zeros(3), rho, g)
+    cog = (np.array(spec.centre_of_gravity_m, float) if spec.centre_of_gravity_m is not None
+           else np.array([hs0.centre_of_buoyancy[0], 0.0, 0.0]))
+    radii = (np.array(spec.radii_of_gyration_m, float) if spec.radii_of_gyration_m is not None
+             else np.array([0.35 * spec.beam_m, 0.25 * spec.length_m, 0.26 * spec.length_m]))
+    hs = hydrostatics(mesh, spec.mass_kg, cog, rho, g)
+    if hs.gm_t <= 0 or hs.gm_l <= 0:
+        raise InputError(f"vessel.centre_of_gravity_m = {list(cog)}: the hull is unstable "
+                         f"(GM_T = {hs.gm_t:.2f} m, GM_L = {hs.gm_l:.2f} m)")
+    data = VesselData(spec, geom, mesh, spec.mass_kg, cog, spec.mass_kg * radii**2, hs, None)
+    if not load_database:
+        return data
+    path = Path(spec.database) if spec.database else default_database_path(spec.hull)
+    if base_dir is not None and not path.is_absolute() and spec.database:
+        path = base_dir / path
+    if not path.exists():
+        raise InputError(f"vessel.database = {str(path)!r}: file not found; build it with "
+                         f"`seamujoco hull build SCENARIO.toml --out {path}`")
+    db = HydroDatabase.load(path)
+    check_database(db, data, rho, water_depth, path)
+    return VesselData(spec, geom, mesh, spec.mass_kg, cog, data.inertia, hs, db)
+
+
+def check_database(db: HydroDatabase, data: VesselData, rho: float, water_depth: float,
+                   path: Path) -> None:
+    """The database must belong to this hull, density and (roughly) depth."""
+    want = data.geometry_attrs()
+    for key in GEOMETRY_KEYS:
+        have = db.attrs.get(key)
+        if have is None:
+            raise InputError(f"vessel.database = {str(path)!r}: lacks attribute {key}")
+        ok = have == want[key] if isinstance(want[key], str) else math.isclose(
+            float(have), float(want[key]), rel_tol=1e-6, abs_tol=1e-9)
+        if not ok:
+            raise InputError(f"vessel.database = {str(path)!r}: built for {key} = {have}, the "
+                             f"vessel has {want[key]}; rebuild it with `seamujoco hull build`")
+    if not math.isclose(db.rho, rho, rel_tol=1e-9):
+        raise InputError(f"constants.rho_water = {rho}: the database was built for {db.rho}")
+    # a deep-water database serves depths beyond half the longest wave it holds (2 pi g / w^2)
+    if math.isinf(db.water_depth) and not math.isinf(water_depth):
+        longest = 2 * math.pi * db.g / db.omega[0] ** 2
+        deep_enough = min(longest / 2, 20 * data.geometry.draft)
+        if water_depth < deep_enough:
+            raise InputError(f"sea.water_depth_m = {water_depth:g}: the deep-water database needs "
+                             f"at least {deep_enough:.0f} m; build one for this depth")
+    elif not math.isinf(db.water_depth) and not math.isclose(db.water_depth, water_depth,
+                                                              rel_tol=1e-6):
+        raise InputError(f"sea.water_depth_m = {water_depth:g}: the database was built for "
+                         f"{db.water_depth:g} m")
