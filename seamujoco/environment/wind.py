@@ -139,6 +139,15 @@ class WindField:
         length = kaimal_length_scale(zz) if self.length_scale is None else self.length_scale
         return kaimal_gust_spectrum(f, self.turbulence_intensity * mean, length, mean)
 
+    def amplitudes_at_height(self, z: float) -> tuple[float, np.ndarray | None]:
+        """(mean speed, gust amplitudes (M,)) at one height z (m): what a load model sampling
+        the wind at a fixed height needs, u = mean + sum_j amp_j cos(2 pi f_j t + phi_j)."""
+        mean = float(self.mean_speed(np.array(z)))
+        if self.gust_frequency.size == 0 or z <= 0.0:
+            return mean, None
+        s = self.gust_spectral_density(self.gust_frequency, np.array(z))
+        return mean, np.sqrt(2.0 * s * self.gust_bandwidth)
+
     def gust(self, z: np.ndarray, t: float) -> np.ndarray:
         """Longitudinal gust u'(z, t) in m/s at heights z (any shape); 0 in the water."""
         zz = np.asarray(z, dtype=float)

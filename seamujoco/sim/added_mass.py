@@ -5,16 +5,17 @@ of the order of the body's mass (a barge's heave added mass is about 2.5 times i
 Instead the infinite-frequency added mass joins the inertia of the free joint's six dofs in
 MuJoCo's own mass matrix, every step, between ``mj_step1`` and ``mj_step2``:
 
-    M_q  <-  M_q + J^T A_inf J,   J = diag(R^T, I_3)
+    M_q  <-  M_q + J^T A_inf J,   J = diag(S^T, S^T R)
 
-because the free joint's velocity q' = (v_O in world axes, omega in body axes) and the body
-frame velocity nu = (R^T v_O, omega) = J q', with R the body's rotation and O its frame origin
+because the free joint's velocity q' = (v_O in world axes, omega in body axes), and the
+velocity in the axes S in which A_inf is given (the seakeeping frame, or S = R for body axes)
+is nu = (S^T v_O, S^T R omega) = J q', with R the body's rotation and O its frame origin
 (where A_inf is referred). The matrix is then re-factorised (``mj_factorM``) so that the
 smooth dynamics, the constraint solver and the implicit integrators all see M + A.
 
-What this leaves out: the velocity-dependent (Coriolis / Munk moment) part of the added mass,
-dJ^T A J q' and the rotation of A with R between steps, quadratic in the velocities; linear
-seakeeping (Cummins' equation) neglects them too. The constraint regularisation computed in
+What this leaves out: the velocity-dependent part of the added mass (dJ/dt A q': Coriolis and
+Munk moments, and the slow turning of S), quadratic in the velocities; linear seakeeping
+(Cummins' equation) neglects them too. The constraint regularisation computed in
 ``mj_step1`` (efc_R, from the diagonal of the unmodified inverse inertia) is not updated.
 """
 
@@ -50,15 +51,17 @@ class AddedMassInjector:
         self._index = np.array(index)
         self._j = np.eye(6)
 
-    def generalised(self, rotation: np.ndarray) -> np.ndarray:
-        """J^T A J for the body rotation R (3, 3)."""
+    def generalised(self, rotation: np.ndarray, axes: np.ndarray) -> np.ndarray:
+        """J^T A J for the body rotation R (3, 3) and the axes S (3, 3) of A."""
         j = self._j
-        j[:3, :3] = rotation.T
+        j[:3, :3] = axes.T
+        j[3:, 3:] = axes.T @ rotation
         return j.T @ self.added_mass @ j
 
-    def apply(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
-        """After ``mj_step1``: add the added mass to data.M and re-factorise it."""
+    def apply(self, model: mujoco.MjModel, data: mujoco.MjData, axes: np.ndarray) -> None:
+        """After ``mj_step1``: add the added mass, given in axes S (3, 3, to world), to data.M
+        and re-factorise it."""
         rotation = data.xmat[self.body_id].reshape(3, 3)
-        aq = self.generalised(rotation)
+        aq = self.generalised(rotation, axes)
         data.M[self._index] += aq[self._rows, self._cols]
         mujoco.mj_factorM(model, data)

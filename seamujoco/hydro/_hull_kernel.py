@@ -1,0 +1,121 @@
+"""Compiled per-step hull load kernel: the equations of seamujoco.hydro.hull_loads in one pass
+(excitation, waterplane stiffness, buoyancy, radiation memory, roll damping, wind, current).
+
+Parameter vector ``p`` (see :data:`PARAMS` for the order)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from seamujoco.environment._airy_kernels import _sincos
+
+PARAMS = ("buoyancy", "cob_x", "cob_y", "cob_z", "b44", "b44q", "length",
+          "wind_mean", "wind_direction", "rho_air", "wind_frontal", "wind_lateral",
+          "wind_cx", "wind_cy", "wind_cn",
+          "current_x", "current_y", "rho_water", "current_frontal", "current_lateral",
+          "current_cx", "current_cy", "current_cn")
+P = {name: i for i, name in enumerate(PARAMS)}
+
+
+@njit(cache=True)
+def _coefficients(alpha, cx, cy, cn, table):
+    if table.shape[0] == 0:
+        return cx * math.cos(alpha), cy * math.sin(alpha), cn * math.sin(2.0 * alpha)
+    a0 = table[0, 0]
+    a = (alpha - a0) % (2.0 * math.pi) + a0
+    n = table.shape[0]
+    for i in range(n):
+        lo = table[i, 0]
+        hi = table[i + 1, 0] if i + 1 < n else table[0, 0] + 2.0 * math.pi
+        if a <= hi or i == n - 1:
+            j = (i + 1) % n
+            f = (a - lo) / (hi - lo)
+            return ((1 - f) * table[i, 1] + f * table[j, 1], (1 - f) * table[i, 2] + f * table[j, 2],
+                    (1 - f) * table[i, 3] + f * table[j, 3])
+    return 0.0, 0.0, 0.0
+
+
+@njit(cache=True)
+def _flow(rho, u, v, frontal, lateral, length, cx, cy, cn, table):
+    q = 0.5 * rho * (u * u + v * v)
+    if q == 0.0:
+        return 0.0, 0.0, 0.0
+    kx, ky, kn = _coefficients(math.atan2(v, u), cx, cy, cn, table)
+    return q * frontal * kx, q * lateral * ky, q * lateral * length * kn
+
+
+@njit(cache=True, fastmath={"contract"})
+def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, gust, wind_table, current_table,
+                      rad_c, rad_ad, rad_bd, state, new_state, tau):
+    """tau (6,) in seakeeping axes about O; advances the radiation state (state -> new_state).
+
+    pos (3,) world position of O; slow (3,) the slowly varying x, y, heading of O (the
+    seakeeping frame: the wave phases are taken there and its axes are those of tau and nu);
+    rot (3, 3) body to world; nu (6,) velocity of O in seakeeping axes; waves (5, K) rows
+    amplitude, omega, kx, ky, phase; xre, xim (K, 6) excitation at each component's relative
+    heading; gust (3, M) rows amplitude at the wind height, 2 pi f, phase.
+    """
+    c, s = math.cos(slow[2]), math.sin(slow[2])
+    # rotation of the body relative to the seakeeping frame, R_rel = Rz(psi_s)^T R
+    rel = np.empty((3, 3))
+    for k in range(3):
+        rel[0, k] = c * rot[0, k] + s * rot[1, k]
+        rel[1, k] = -s * rot[0, k] + c * rot[1, k]
+        rel[2, k] = rot[2, k]
+    roll = math.atan2(rel[2, 1], rel[2, 2])
+    pitch = -math.asin(max(-1.0, min(1.0, rel[2, 0])))
+    th = np.zeros(6)
+    # first-order excitation: Im(sum a X e^{i(w t - k.x - eps)})
+    for i in range(waves.shape[1]):
+        sn, cs = _sincos(waves[1, i] * t - waves[2, i] * slow[0] - waves[3, i] * slow[1]
+                         - waves[4, i])
+        a = waves[0, i]
+        for j in range(6):
+            th[j] += a * (xre[i, j] * sn + xim[i, j] * cs)
+    # waterplane stiffness about the calm waterline
+    z = pos[2]
+    for r, j in ((0, 2), (1, 3), (2, 4)):
+        th[j] -= kwp[r, 0] * z + kwp[r, 1] * roll + kwp[r, 2] * pitch
+    # wind and current relative to the hull, in seakeeping axes
+    speed = p[7]
+    for m in range(gust.shape[1]):
+        speed += gust[0, m] * math.cos(gust[1, m] * t + gust[2, m])
+    wx, wy = speed * math.cos(p[8]), speed * math.sin(p[8])
+    fx, fy, mz = _flow(p[9], c * wx + s * wy - nu[0], -s * wx + c * wy - nu[1], p[10], p[11],
+                       p[6], p[12], p[13], p[14], wind_table)
+    th[0] += fx
+    th[1] += fy
+    th[5] += mz
+    ux, uy = p[15], p[16]
+    fx, fy, mz = _flow(p[17], c * ux + s * uy - nu[0], -s * ux + c * uy - nu[1], p[18], p[19],
+                       p[6], p[20], p[21], p[22], current_table)
+    th[0] += fx
+    th[1] += fy
+    th[5] += mz
+    # buoyancy rho g V upwards at the body-fixed centre of buoyancy (lever R_rel r_B)
+    lx = rel[0, 0] * p[1] + rel[0, 1] * p[2] + rel[0, 2] * p[3]
+    ly = rel[1, 0] * p[1] + rel[1, 1] * p[2] + rel[1, 2] * p[3]
+    th[2] += p[0]
+    th[3] += ly * p[0]
+    th[4] -= lx * p[0]
+    for j in range(6):
+        tau[j] = th[j]
+    # radiation memory, then the state update with this step's velocity
+    n = state.shape[0]
+    for j in range(6):
+        acc = 0.0
+        for k in range(n):
+            acc += rad_c[j, k] * state[k]
+        tau[j] -= acc
+    for k in range(n):
+        acc = 0.0
+        for m in range(n):
+            acc += rad_ad[k, m] * state[m]
+        for j in range(6):
+            acc += rad_bd[k, j] * nu[j]
+        new_state[k] = acc
+    # roll damping
+    tau[3] -= p[4] * nu[3] + p[5] * abs(nu[3]) * nu[3]

@@ -1,0 +1,191 @@
+"""Marine loads on the hull, per physics step, from the one shared Environment (level 3).
+
+Linear seakeeping (Cummins, paper eq. 5) in the seakeeping frame: axes that follow the
+vessel's slowly varying position and heading (x_s, y_s, psi_s: O's position and heading
+low-pass filtered with the time constant ``SLOW_TIME_CONSTANT``), as in two-time-scale
+seakeeping models (SIMO, OrcaFlex). Loads are generalised forces about the reference point O
+in those axes, tau = (F_x, F_y, F_z, M_x, M_y, M_z), driven by the velocity of O in those
+axes, nu:
+
+    (M + A_inf) nu' + mu + C x = F_exc + F_wind + F_current + F_damping (+ crane, thrusters)
+
+with A_inf in MuJoCo's mass matrix (seamujoco.sim.added_mass) and gravity applied by MuJoCo
+to the body's mass at its centre of gravity. Why not body axes: with 10 degrees of roll, the
+body-axis heave radiation force tilts with the roll, and the product of the two oscillations
+is a mean sway force that linear theory does not have (measured here: 0.8 m/s of sway drift
+in 80 s in beam seas of T = 5 s); in the seakeeping frame the linear loads stay linear.
+This module adds:
+
+* buoyancy: rho g V upwards at the centre of buoyancy B (a body-fixed point), plus the
+  waterplane's linear stiffness about the calm waterline
+      dF_z = -rho g (A_wp z + S_y phi - S_x theta)
+      dM_x = -rho g (S_y z + I_x phi - I_xy theta),  dM_y = -rho g (-S_x z - I_xy phi + I_y theta)
+  (together the buoyancy part of the restoring matrix C of seamujoco.hydro.hydrostatics: the
+  turning lever of the force at B supplies the rho g V z_B and -rho g V x_B terms);
+* radiation memory mu = C_r x_r from the state-space fit (seamujoco.hydro.radiation);
+* first-order wave excitation, each component through X at its frequency and its heading
+  relative to the vessel, at the vessel's (slowly varying) position:
+      F_j(t) = sum_i a_i |X_j(w_i, beta_i - psi_s)| sin(w_i t - k_i . x_s - eps_i + arg X_j);
+  the first-order motions do not enter the wave phases (that would add a second-order force
+  of no standing in the theory);
+* roll damping M_x = -B44 p - B44q |p| p, with B44 = 2 zeta sqrt((I44 + A44(w_n)) C44);
+* wind and current loads from coefficients and projected areas, with the flow relative to the
+  hull (so that the current load also damps the slow motions).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from seamujoco.environment import Environment, SpecLevel
+from seamujoco.hydro import _hull_kernel
+from seamujoco.hydro.radiation import RadiationModel
+
+
+def rotation_to_roll_pitch_yaw(rot: np.ndarray) -> tuple[float, float, float]:
+    """Roll, pitch, yaw (rad) of R = Rz(yaw) Ry(pitch) Rx(roll) (body to world)."""
+    pitch = -math.asin(max(-1.0, min(1.0, rot[2, 0])))
+    roll = math.atan2(rot[2, 1], rot[2, 2])
+    yaw = math.atan2(rot[1, 0], rot[0, 0])
+    return roll, pitch, yaw
+
+
+def _table(spec) -> np.ndarray:
+    """Coefficient table rows (angle rad, cx, cy, cn); empty for the analytic forms."""
+    if spec.table is None:
+        return np.zeros((0, 4))
+    return np.array([[r.angle_rad, r.cx, r.cy, r.cn] for r in spec.table])
+
+
+SLOW_TIME_CONSTANT = 20.0  # s, low-pass of the position and heading used for the wave phases
+
+
+class HullLoads:
+    """The hull's load model. Create once per run; call :meth:`generalised_force` once per
+    physics step with the vessel's state; it advances the radiation states itself.
+
+    Parameters
+    ----------
+    vessel : seamujoco.hydro.vessel.VesselData (with its database)
+    env : Environment, the one shared environment
+    dt : physics time step, s
+    """
+
+    name = "hull"
+    level = SpecLevel.WAVES
+
+    def __init__(self, vessel, env: Environment, dt: float) -> None:
+        db = vessel.database
+        if db is None:
+            raise ValueError("the hull load model needs the vessel's hydrodynamic database")
+        spec = vessel.spec
+        self.declaration = env.declare(self.name, self.level)
+        self.db = db
+        rho, g = env.constants.rho_water, env.constants.g
+        hs = vessel.hydrostatics
+        wp = hs.waterplane_moments
+        # (dF_z, dM_x, dM_y) = -k_wp (z, phi, theta)
+        self.k_wp = rho * g * np.array([
+            [hs.waterplane_area, wp["Sy"], -wp["Sx"]],
+            [wp["Sy"], wp["Ix"], -wp["Ixy"]],
+            [-wp["Sx"], -wp["Ixy"], wp["Iy"]],
+        ])
+        self.radiation = RadiationModel.from_database(db, dt, spec.radiation_order)
+        self.radiation_state = np.zeros(self.radiation.states)
+        self._next_state = np.zeros(self.radiation.states)
+
+        # roll damping from the fraction of critical at the roll natural frequency
+        i44 = vessel.inertia[0] + vessel.mass * (vessel.centre_of_gravity[1] ** 2
+                                                 + vessel.centre_of_gravity[2] ** 2)
+        c44 = hs.stiffness[3, 3]
+        w = math.sqrt(c44 / (i44 + db.added_mass_inf[3, 3]))
+        for _ in range(50):
+            a44 = float(np.interp(w, db.omega, db.added_mass[:, 3, 3]))
+            w = math.sqrt(c44 / (i44 + a44))
+        self.roll_natural_frequency = w
+        self.roll_damping_linear = 2.0 * spec.roll_damping_ratio * math.sqrt((i44 + a44) * c44)
+
+        # projected areas above (wind) and below (current) the waterline by default
+        geom = vessel.geometry
+        freeboard = geom.depth - geom.draft
+        wind, cur = spec.wind, spec.current
+        wind_height = wind.height_m if wind.height_m is not None else 0.5 * freeboard
+        current_depth = cur.height_m if cur.height_m is not None else 0.5 * geom.draft
+        # the current is steady and horizontally uniform: its value at the hull's depth is fixed
+        current = env.current_velocity(np.array([[0.0, 0.0, -current_depth]]))[0]
+        wind_mean, gust_amp = env.wind.amplitudes_at_height(wind_height)
+        p = dict(
+            buoyancy=rho * g * hs.volume, cob_x=hs.centre_of_buoyancy[0],
+            cob_y=hs.centre_of_buoyancy[1], cob_z=hs.centre_of_buoyancy[2],
+            b44=self.roll_damping_linear, b44q=spec.roll_damping_quadratic, length=geom.length,
+            wind_mean=wind_mean, wind_direction=env.wind.direction,
+            rho_air=env.constants.rho_air,
+            wind_frontal=wind.frontal_area_m2 or geom.beam * freeboard,
+            wind_lateral=wind.lateral_area_m2 or geom.length * freeboard,
+            wind_cx=wind.cx, wind_cy=wind.cy, wind_cn=wind.cn,
+            current_x=current[0], current_y=current[1], rho_water=rho,
+            current_frontal=cur.frontal_area_m2 or geom.beam * geom.draft,
+            current_lateral=cur.lateral_area_m2 or geom.length * geom.draft,
+            current_cx=cur.cx, current_cy=cur.cy, current_cn=cur.cn)
+        self.params = np.array([p[name] for name in _hull_kernel.PARAMS], float)
+        self.wind_table, self.current_table = _table(wind), _table(cur)
+        self.gust = np.vstack([gust_amp, 2.0 * math.pi * env.wind.gust_frequency,
+                               env.wind.gust_phase]) if gust_amp is not None else np.zeros((3, 0))
+
+        # waves: the components' constant data, and X at the current relative heading
+        wv = env.waves
+        self.waves = np.vstack([wv.amplitude, wv.omega, wv.kx, wv.ky, wv.phase])
+        self._direction = wv.direction
+        self._x_heading = math.nan
+        self._xre = np.zeros((len(wv), 6))
+        self._xim = np.zeros((len(wv), 6))
+        self._tau = np.zeros(6)
+        self.dt = float(dt)
+        self._slow = None  # filtered (x, y, heading), set on the first call
+
+    def _update_excitation(self, heading: float) -> None:
+        """X (K, 6) of each component at its heading relative to the vessel; recomputed when
+        the heading has turned by more than 0.5 degree."""
+        if abs(heading - self._x_heading) < math.radians(0.5):
+            return
+        x = self.db.excitation_coefficients(self.waves[1], self._direction - heading)
+        self._xre, self._xim = np.ascontiguousarray(x.real), np.ascontiguousarray(x.imag)
+        self._x_heading = heading
+
+    def update_frame(self, position: np.ndarray, rotation: np.ndarray) -> np.ndarray:
+        """Advance the slowly varying position and heading by one step; returns the rotation
+        Rz(psi_s) (3, 3) from seakeeping axes to world axes."""
+        heading = math.atan2(rotation[1, 0], rotation[0, 0])
+        if self._slow is None:
+            self._slow = np.array([position[0], position[1], heading])
+        else:
+            gain = self.dt / SLOW_TIME_CONSTANT
+            slow = self._slow
+            slow[0] += gain * (position[0] - slow[0])
+            slow[1] += gain * (position[1] - slow[1])
+            slow[2] += gain * ((heading - slow[2] + math.pi) % (2 * math.pi) - math.pi)
+        c, s = math.cos(self._slow[2]), math.sin(self._slow[2])
+        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+    def generalised_force(self, t: float, position: np.ndarray, rotation: np.ndarray,
+                          velocity: np.ndarray) -> np.ndarray:
+        """All hull loads (6,) about O in seakeeping axes (see the module notes); call
+        :meth:`update_frame` first in each step.
+
+        Parameters
+        ----------
+        t : s
+        position : (3,) world position of O, m
+        rotation : (3, 3) body-to-world rotation
+        velocity : (6,) velocity of O in seakeeping axes: (u, v, w) m/s, (p, q, r) rad/s
+        """
+        self._update_excitation(self._slow[2])
+        rad = self.radiation
+        _hull_kernel.hull_loads_kernel(
+            t, position, self._slow, rotation, velocity, self.params, self.k_wp, self.waves,
+            self._xre, self._xim, self.gust, self.wind_table, self.current_table, rad.c, rad.ad,
+            rad.bd, self.radiation_state, self._next_state, self._tau)
+        self.radiation_state, self._next_state = self._next_state, self.radiation_state
+        return self._tau

@@ -1,0 +1,103 @@
+"""Frequency-domain motions of the vessel from its database: rigid-body mass matrix,
+response amplitude operators and natural periods.
+
+The linear equation of motion about O, body axes, for a wave zeta = a sin(w t - k.x - eps)
+(seamujoco's phase convention), with motions x(t) = Im(xi a e^{i w t}) and excitation
+F(t) = Im(X a e^{i w t}):
+
+    [-w^2 (M_rb + A(w)) + i w (B(w) + B_visc) + C] xi = X(w, beta)
+
+M_rb = [[m I, -m S(r_G)], [m S(r_G), I_O]] (Fossen 2011, eq. 3.44), S(a) b = a x b, and
+I_O = I_G - m S(r_G)^2 the inertia about O.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def skew(a: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+
+
+def rigid_body_mass(vessel) -> np.ndarray:
+    """M_rb (6, 6) about O in body axes."""
+    m = vessel.mass
+    s = skew(vessel.centre_of_gravity)
+    out = np.zeros((6, 6))
+    out[:3, :3] = m * np.eye(3)
+    out[:3, 3:] = -m * s
+    out[3:, :3] = m * s
+    out[3:, 3:] = np.diag(vessel.inertia) - m * s @ s
+    return out
+
+
+def viscous_damping(vessel, roll_damping_linear: float) -> np.ndarray:
+    b = np.zeros((6, 6))
+    b[3, 3] = roll_damping_linear
+    return b
+
+
+def response(vessel, omega: float, heading: float, roll_damping_linear: float = 0.0) -> np.ndarray:
+    """Complex RAO xi (6,) per metre of wave amplitude at omega (rad/s) and relative heading
+    (rad): m/m for surge, sway, heave; rad/m for roll, pitch, yaw."""
+    db = vessel.database
+    a = np.array([np.interp(omega, db.omega, db.added_mass[:, i, j]) for i in range(6)
+                  for j in range(6)]).reshape(6, 6)
+    b = np.array([np.interp(omega, db.omega, db.damping[:, i, j]) for i in range(6)
+                  for j in range(6)]).reshape(6, 6)
+    x = db.excitation_coefficients(np.array([omega]), np.array([heading]))[0]
+    lhs = (-omega**2 * (rigid_body_mass(vessel) + a) + 1j * omega
+           * (b + viscous_damping(vessel, roll_damping_linear)) + vessel.hydrostatics.stiffness)
+    return np.linalg.solve(lhs, x)
+
+
+def natural_period(vessel, dof: int, iterations: int = 100) -> float:
+    """Undamped natural period (s) of one dof: T = 2 pi sqrt((M_ii + A_ii(w_n)) / C_ii),
+    solved for w_n by fixed-point iteration on the database's A_ii(w)."""
+    db = vessel.database
+    mass = rigid_body_mass(vessel)[dof, dof]
+    c = vessel.hydrostatics.stiffness[dof, dof]
+    w = math.sqrt(c / (mass + db.added_mass_inf[dof, dof]))
+    for _ in range(iterations):
+        w = math.sqrt(c / (mass + float(np.interp(w, db.omega, db.added_mass[:, dof, dof]))))
+    return 2.0 * math.pi / w
+
+
+def transfer_matrix(vessel, omega: np.ndarray, roll_damping_linear: float = 0.0,
+                    extra_stiffness: np.ndarray | None = None) -> np.ndarray:
+    """H(w) = [-w^2 (M_rb + A(w)) + i w (B(w) + B_visc) + C]^-1, shape (n_w, 6, 6); above the
+    database's range A = A_inf and B = 0."""
+    db = vessel.database
+    w = np.asarray(omega, float)
+    inside = w <= db.omega[-1]
+    a = np.empty((len(w), 6, 6))
+    b = np.zeros((len(w), 6, 6))
+    for i in range(6):
+        for j in range(6):
+            a[:, i, j] = np.where(inside, np.interp(w, db.omega, db.added_mass[:, i, j]),
+                                  db.added_mass_inf[i, j])
+            b[:, i, j] = np.where(inside, np.interp(w, db.omega, db.damping[:, i, j]), 0.0)
+    c = vessel.hydrostatics.stiffness + (0.0 if extra_stiffness is None else extra_stiffness)
+    lhs = (-w[:, None, None] ** 2 * (rigid_body_mass(vessel) + a)
+           + 1j * w[:, None, None] * (b + viscous_damping(vessel, roll_damping_linear)) + c)
+    return np.linalg.inv(lhs)
+
+
+def free_decay(vessel, x0: np.ndarray, t: np.ndarray, roll_damping_linear: float = 0.0,
+               omega_max: float = 30.0, n_omega: int = 30000) -> np.ndarray:
+    """Motions (len(t), 6) after release from rest at the offset x0 (6,), predicted in the
+    frequency domain from the same database: with y = x - x0, y solves the equation of motion
+    under the step force -C x0, so y(t) = S(t) (-C x0) with the step response
+    S(t) = int_0^t h(tau) d tau and h(t) = (1/pi) int_0^inf Re(H(w) e^{i w t}) d w."""
+    w = np.linspace(omega_max / n_omega, omega_max, n_omega)
+    h_w = transfer_matrix(vessel, w, roll_damping_linear)
+    force = -vessel.hydrostatics.stiffness @ np.asarray(x0, float)
+    hf = h_w @ force  # (n_w, 6)
+    # S(t) F = (1/pi) int Re(H F (e^{i w t} - 1) / (i w)) dw
+    dw = w[1] - w[0]
+    kernel = (np.exp(1j * np.outer(t, w)) - 1.0) / (1j * w)
+    y = (kernel @ hf).real * dw / np.pi
+    return np.asarray(x0, float) + y

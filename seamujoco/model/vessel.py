@@ -1,0 +1,71 @@
+"""MjSpec builder of the vessel: a free body with the hull mesh, mass properties and sites."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+VESSEL_BODY = "vessel"
+
+
+@dataclass(frozen=True)
+class VesselHandles:
+    """Ids resolved once after compiling: the body, its free joint's qpos/dof addresses and
+    the sites of the reference point, the centre of gravity and the named points."""
+
+    body: int
+    qpos: int
+    dof: int
+    sites: dict
+
+    @classmethod
+    def resolve(cls, model: mujoco.MjModel, point_names) -> VesselHandles:
+        body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, VESSEL_BODY)
+        joint = int(model.body_jntadr[body])
+        names = ("vessel_reference", "vessel_cog", *point_names)
+        sites = {n: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, n) for n in names}
+        return cls(body, int(model.jnt_qposadr[joint]), int(model.jnt_dofadr[joint]), sites)
+
+
+def add_vessel(spec: mujoco.MjSpec, vessel, position_xy=(0.0, 0.0), heading: float = 0.0):
+    """Add the vessel body to ``spec`` at its calm-water equilibrium (O on z = 0).
+
+    vessel : seamujoco.hydro.vessel.VesselData
+    """
+    mesh = vessel.mesh
+    spec.add_mesh(name="hull", uservert=np.asarray(mesh.vertices, float).ravel().tolist(),
+                  userface=np.asarray(mesh.faces, int).ravel().tolist())
+    body = spec.worldbody.add_body(
+        name=VESSEL_BODY, pos=[position_xy[0], position_xy[1], 0.0],
+        quat=[math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2)])
+    body.add_freejoint(name="vessel_free")
+    body.explicitinertial = True
+    body.mass = vessel.mass
+    body.ipos = list(vessel.centre_of_gravity)
+    body.inertia = list(vessel.inertia)
+    body.simple = 0  # keep the free joint's full 6x6 block in the sparse mass matrix (added mass)
+    body.add_geom(name="hull", type=mujoco.mjtGeom.mjGEOM_MESH, meshname="hull", mass=0.0,
+                  rgba=[0.55, 0.12, 0.1, 1.0], contype=1, conaffinity=1)
+    body.add_site(name="vessel_reference", pos=[0.0, 0.0, 0.0], size=[0.1, 0.1, 0.1])
+    body.add_site(name="vessel_cog", pos=list(vessel.centre_of_gravity), size=[0.1, 0.1, 0.1])
+    for name, point in vessel.spec.named_points.items():
+        body.add_site(name=name, pos=list(point), size=[0.1, 0.1, 0.1])
+    return body
+
+
+def vessel_spec(vessel, timestep: float, gravity: float = 9.81,
+                integrator: str = "implicitfast") -> mujoco.MjSpec:
+    """A world with the vessel alone (the lifting system joins it in the full model)."""
+    spec = mujoco.MjSpec()
+    spec.compiler.degree = False
+    spec.option.timestep = timestep
+    spec.option.gravity = [0.0, 0.0, -gravity]
+    spec.option.integrator = {"Euler": mujoco.mjtIntegrator.mjINT_EULER,
+                              "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+                              "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT}[integrator]
+    s = vessel.spec
+    add_vessel(spec, vessel, s.initial_position_m, s.initial_heading_rad)
+    return spec
