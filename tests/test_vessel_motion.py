@@ -1,0 +1,181 @@
+"""The vessel in MuJoCo: added mass in the mass matrix, calm-water equilibrium, free decay
+against the frequency domain, and regular-wave motions against the RAOs of the same database."""
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from seamujoco import Environment
+from seamujoco.hydro import rao
+from seamujoco.hydro.vessel import vessel_data
+from seamujoco.scenario import Scenario
+from seamujoco.sim.added_mass import AddedMassInjector
+from seamujoco.sim.vessel_sim import VesselSimulation
+
+CALM = {"sea": {"spectrum": "none"}}
+
+
+@pytest.fixture(scope="module")
+def barge():
+    return vessel_data(Scenario().vessel)
+
+
+@pytest.mark.parametrize("integrator", ["Euler", "implicitfast", "implicit"])
+def test_added_mass_joins_the_mass_matrix_exactly(integrator):
+    xml = f"""<mujoco><option timestep="0.01" integrator="{integrator}" gravity="0 0 0"/>
+      <worldbody><body name="b" euler="0.3 0.2 0.5"><freejoint/>
+      <geom type="box" size="0.5 0.3 0.2" mass="1"/></body></worldbody></mujoco>"""
+    spec = mujoco.MjSpec.from_string(xml)
+    spec.body("b").simple = 0
+    m = spec.compile()
+    d = mujoco.MjData(m)
+    added = np.diag([0.5, 1.0, 2.5, 0.1, 0.2, 0.05])
+    added[0, 4] = added[4, 0] = 0.1
+    injector = AddedMassInjector(m, 1, added)
+    c, s = math.cos(0.4), math.sin(0.4)
+    axes = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+    force = np.array([0.3, -0.2, 1.0, 0.05, 0.0, 0.02])
+    mujoco.mj_step1(m, d)
+    rigid = np.zeros((6, 6))
+    mujoco.mj_fullM(m, d, rigid)
+    injector.apply(m, d, axes)
+    d.qfrc_applied[:] = force
+    mujoco.mj_step2(m, d)
+    # (M_rb + J^T A J) q'' = f with J = diag(S^T, S^T R)
+    rot = d.xmat[1].reshape(3, 3)  # unchanged by the step's position update? use the start
+    expected = np.linalg.solve(rigid + injector.generalised(rot, axes), force)
+    assert_allclose(d.qacc, expected, rtol=1e-3)
+    # the heave entry alone: a 1 kg box with 2.5 kg added mass accelerates as 3.5 kg
+    j = np.eye(6)
+    j[:3, :3] = axes.T
+    assert (j.T @ added @ j)[2, 2] == pytest.approx(2.5)
+
+
+def test_calm_water_equilibrium_holds(barge):
+    sim = VesselSimulation(barge, Environment.realise(CALM), 0.01)
+    sim.run(20.0)
+    assert np.abs(sim.motions()).max() < 1e-6
+    assert np.abs(sim.data.qvel).max() < 1e-6
+
+
+def _decay(barge, dof, offset, duration=20.0):
+    sim = VesselSimulation(barge, Environment.realise(CALM), 0.01)
+    sim.set_displacement(**{2: {"dz": offset}, 3: {"roll": offset}, 4: {"pitch": offset}}[dof])
+    rec = []
+    sim.run(duration, lambda s: rec.append(s.motions()[dof]))
+    t = np.arange(1, len(rec) + 1) * 0.01
+    return sim, t, np.array(rec)
+
+
+def _up_crossings(t, x):
+    i = np.where((x[:-1] < 0) & (x[1:] >= 0))[0]
+    return t[i] - x[i] * (t[i + 1] - t[i]) / (x[i + 1] - x[i])
+
+
+@pytest.mark.parametrize("dof,offset", [(2, 0.2), (3, math.radians(3.0)),
+                                        (4, math.radians(0.3))])
+def test_free_decay_follows_the_frequency_domain(barge, dof, offset):
+    """Zero up-crossings of the MuJoCo decay equal those of the decay computed from the same
+    A(w), B(w), C in the frequency domain (inverse Fourier transform), within 2 %."""
+    sim, t, x = _decay(barge, dof, offset)
+    x0 = np.zeros(6)
+    x0[dof] = offset
+    fd = rao.free_decay(barge, x0, t, sim.loads.roll_damping_linear)[:, dof]
+    td_cross, fd_cross = _up_crossings(t, x)[:3], _up_crossings(t, fd)[:3]
+    assert len(td_cross) == 3
+    assert_allclose(np.diff(td_cross), np.diff(fd_cross), rtol=0.02)
+    assert_allclose(td_cross, fd_cross, rtol=0.02)
+    # and the amplitude decays alike: the first trough
+    first = t < td_cross[0]
+    assert x[first].min() == pytest.approx(fd[first].min(), rel=0.05)
+
+
+def test_roll_decay_period_is_the_natural_period(barge):
+    """Roll is lightly damped: the undamped period from the decay (T_d sqrt(1 - zeta^2), zeta
+    from the logarithmic decrement) is within 5 % of 2 pi sqrt((I + A44(w_n)) / C44)."""
+    _, t, x = _decay(barge, 3, math.radians(3.0), 30.0)
+    cross = _up_crossings(t, x)[:4]
+    period = np.diff(cross).mean()
+    peaks = [x[(t > a) & (t < b)].max() for a, b in zip(cross[:-1], cross[1:], strict=True)]
+    delta = math.log(peaks[0] / peaks[1])
+    zeta = delta / math.sqrt(4 * math.pi**2 + delta**2)
+    assert period * math.sqrt(1 - zeta**2) == pytest.approx(rao.natural_period(barge, 3),
+                                                            rel=0.05)
+
+
+def _soft_mooring(barge, period=150.0):
+    """Springs in surge, sway and yaw with a 150 s natural period, as a model basin's soft
+    mooring: they keep the slow transients from turning the barge across the waves."""
+    k = np.zeros((6, 6))
+    m = rao.rigid_body_mass(barge) + barge.database.added_mass_inf
+    for dof in (0, 1, 5):
+        k[dof, dof] = m[dof, dof] * (2 * math.pi / period) ** 2
+    return k
+
+
+PERIODS = [4.0, 5.0, 7.0, 10.0, 14.0]
+HEADINGS = [180.0, 90.0, 135.0]
+
+
+@pytest.fixture(scope="module")
+def regular_wave_runs(barge):
+    """Waves of 0.2 m height: an RAO is the linear limit. (At 1 m the time domain keeps more of
+    the rigid-body nonlinearity: near roll resonance in bow-quartering seas it rolls 8 % more
+    than linear theory, a deviation that grows as the square of the wave height.)"""
+    spring = _soft_mooring(barge)
+    a = 0.1
+    out = {}
+    for period in PERIODS:
+        w = 2 * math.pi / period
+        for heading in HEADINGS:
+            env = Environment.realise({"sea": {"spectrum": "regular", "wave_height_m": 2 * a,
+                                               "wave_period_s": period,
+                                               "direction_deg": heading}})
+            sim = VesselSimulation(barge, env, 0.01)
+            h = rao.transfer_matrix(barge, np.array([w]), sim.loads.roll_damping_linear, spring)[0]
+            x = barge.database.excitation_coefficients(np.array([w]),
+                                                       np.array([math.radians(heading)]))[0]
+            xi = h @ x
+            # start on the frequency-domain steady state (motions, velocities, radiation
+            # states), so that the run measures how the time domain holds it
+            d, hd = sim.data, sim.handles
+            x0, v0 = a * xi.imag, w * a * xi.real
+            sim.set_displacement(dz=x0[2], roll=x0[3], pitch=x0[4])
+            d.qpos[hd.qpos:hd.qpos + 2] += x0[:2]
+            d.qvel[hd.dof:hd.dof + 6] = v0
+            rad = sim.loads.radiation
+            sim.loads.radiation_state[:] = np.linalg.solve(
+                1j * w * np.eye(rad.states) - rad.a, rad.b @ (1j * w * a * xi)).imag
+            rec, ts = [], []
+
+            def record(s, rec=rec, ts=ts):
+                m = s.motions()
+                rec.append(m)
+                ts.append(s.data.time)
+                dx = np.array([m[0], m[1], 0, 0, 0, m[5]])
+                s.external[:] = -(spring @ dx)
+
+            duration = max(60.0, 8 * period)
+            sim.run(duration, record)
+            rec, ts = np.array(rec), np.array(ts)
+            sel = ts > duration - 4 * period
+            basis = np.column_stack([np.sin(w * ts[sel]), np.cos(w * ts[sel]),
+                                     np.ones(sel.sum())])
+            amp = [np.hypot(*np.linalg.lstsq(basis, rec[sel, j], rcond=None)[0][:2]) / a
+                   for j in range(6)]
+            out[(period, heading)] = (np.array(amp), np.abs(xi))
+    return out
+
+
+@pytest.mark.parametrize("dof", [2, 3, 4])
+def test_regular_wave_motions_match_the_raos(regular_wave_runs, dof):
+    """Steady-state heave, roll and pitch amplitudes within 5 % of the frequency-domain RAO
+    (or within 5 % of that motion's largest RAO where the RAO itself is near zero, e.g. roll
+    in head seas)."""
+    largest = max(fd[dof] for _, fd in regular_wave_runs.values())
+    for (period, heading), (td, fd) in regular_wave_runs.items():
+        tolerance = 0.05 * max(fd[dof], largest * (fd[dof] < 0.05 * largest))
+        assert abs(td[dof] - fd[dof]) <= tolerance, (period, heading, td[dof], fd[dof])
