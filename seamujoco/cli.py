@@ -157,6 +157,40 @@ def _cmd_hull_build(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_hull_info(args: argparse.Namespace) -> int:
+    from seamujoco.hydro import rao
+    from seamujoco.hydro.radiation import RadiationModel
+    from seamujoco.hydro.vessel import vessel_data
+    from seamujoco.scenario import Scenario, load_scenario
+
+    scenario = load_scenario(args.scenario) if args.scenario else Scenario()
+    c = scenario.constants
+    base = Path(args.scenario).parent if args.scenario else None
+    v = vessel_data(scenario.vessel, c.rho_water, c.g, scenario.sea.water_depth_m,
+                    base_dir=base)
+    g, hs = v.geometry, v.hydrostatics
+    print(f"Vessel: {scenario.vessel.hull} hull {g.length} x {g.beam} x {g.depth} m, "
+          f"{v.mass / 1000:.1f} t, draft {g.draft:.3f} m")
+    print(f"  centre of gravity {np.round(v.centre_of_gravity, 3).tolist()} m, radii of gyration "
+          f"{np.round(np.sqrt(v.inertia / v.mass), 2).tolist()} m")
+    print(f"  displaced volume {hs.volume:.2f} m^3, centre of buoyancy "
+          f"{np.round(hs.centre_of_buoyancy, 3).tolist()} m")
+    print(f"  waterplane area {hs.waterplane_area:.2f} m^2, GM_T {hs.gm_t:.3f} m, "
+          f"GM_L {hs.gm_l:.2f} m, wetted area {hs.wetted_area:.1f} m^2")
+    names = ("heave", "roll", "pitch")
+    periods = ", ".join(f"{n} {rao.natural_period(v, d):.2f} s" for n, d in zip(names, (2, 3, 4),
+                                                                                strict=True))
+    print(f"  natural periods (2 pi sqrt((M + A(w_n)) / C)): {periods}")
+    db = v.database
+    print(f"  database: {len(db.omega)} frequencies {db.omega[0]:.2f}-{db.omega[-1]:.2f} rad/s, "
+          f"{len(db.heading)} headings, A_inf heave {db.added_mass_inf[2, 2] / v.mass:.2f} x mass")
+    rad = RadiationModel.from_database(db, args.dt, scenario.vessel.radiation_order)
+    print(f"  radiation state-space model: {rad.states} states; fit error over the energetic band:")
+    for line in rad.report():
+        print(f"    {line}")
+    return 0
+
+
 def _seed(text: str) -> int:
     try:
         value = int(text)
@@ -194,6 +228,10 @@ def build_parser() -> argparse.ArgumentParser:
     build.add_argument("--finite-depth", action="store_true",
                        help="use the scenario's water depth instead of deep water")
     build.set_defaults(func=_cmd_hull_build)
+    info = hull_sub.add_parser("info", help="hydrostatics, natural periods, radiation fit")
+    info.add_argument("scenario", nargs="?", help="scenario whose [vessel] to use")
+    info.add_argument("--dt", type=float, default=0.01, help="physics time step for the fit, s")
+    info.set_defaults(func=_cmd_hull_info)
     return parser
 
 

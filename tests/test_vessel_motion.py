@@ -1,6 +1,7 @@
 """The vessel in MuJoCo: added mass in the mass matrix, calm-water equilibrium, free decay
 against the frequency domain, and regular-wave motions against the RAOs of the same database."""
 
+import itertools
 import math
 
 import mujoco
@@ -35,22 +36,24 @@ def test_added_mass_joins_the_mass_matrix_exactly(integrator):
     added = np.diag([0.5, 1.0, 2.5, 0.1, 0.2, 0.05])
     added[0, 4] = added[4, 0] = 0.1
     injector = AddedMassInjector(m, 1, added)
-    c, s = math.cos(0.4), math.sin(0.4)
+    heading = 0.4
+    c, s = math.cos(heading), math.sin(heading)
     axes = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
     force = np.array([0.3, -0.2, 1.0, 0.05, 0.0, 0.02])
     mujoco.mj_step1(m, d)
     rigid = np.zeros((6, 6))
     mujoco.mj_fullM(m, d, rigid)
-    injector.apply(m, d, axes)
+    rot = d.xmat[1].reshape(3, 3).copy()
+    injector.apply(m, d, heading)
     d.qfrc_applied[:] = force
     mujoco.mj_step2(m, d)
     # (M_rb + J^T A J) q'' = f with J = diag(S^T, S^T R)
-    rot = d.xmat[1].reshape(3, 3)  # unchanged by the step's position update? use the start
-    expected = np.linalg.solve(rigid + injector.generalised(rot, axes), force)
-    assert_allclose(d.qacc, expected, rtol=1e-3)
-    # the heave entry alone: a 1 kg box with 2.5 kg added mass accelerates as 3.5 kg
-    j = np.eye(6)
+    j = np.zeros((6, 6))
     j[:3, :3] = axes.T
+    j[3:, 3:] = axes.T @ rot
+    expected = np.linalg.solve(rigid + j.T @ added @ j, force)
+    assert_allclose(d.qacc, expected, rtol=1e-12, atol=1e-14)
+    # heave: a 1 kg box with 2.5 kg added mass accelerates as 3.5 kg
     assert (j.T @ added @ j)[2, 2] == pytest.approx(2.5)
 
 
@@ -99,7 +102,7 @@ def test_roll_decay_period_is_the_natural_period(barge):
     _, t, x = _decay(barge, 3, math.radians(3.0), 30.0)
     cross = _up_crossings(t, x)[:4]
     period = np.diff(cross).mean()
-    peaks = [x[(t > a) & (t < b)].max() for a, b in zip(cross[:-1], cross[1:], strict=True)]
+    peaks = [x[(t > a) & (t < b)].max() for a, b in itertools.pairwise(cross)]
     delta = math.log(peaks[0] / peaks[1])
     zeta = delta / math.sqrt(4 * math.pi**2 + delta**2)
     assert period * math.sqrt(1 - zeta**2) == pytest.approx(rao.natural_period(barge, 3),
@@ -179,3 +182,24 @@ def test_regular_wave_motions_match_the_raos(regular_wave_runs, dof):
     for (period, heading), (td, fd) in regular_wave_runs.items():
         tolerance = 0.05 * max(fd[dof], largest * (fd[dof] < 0.05 * largest))
         assert abs(td[dof] - fd[dof]) <= tolerance, (period, heading, td[dof], fd[dof])
+
+
+def test_named_points_move_rigidly_with_the_hull():
+    spec = Scenario(vessel={"named_points": {"crane_base": [5.5, -4.5, 1.15]}}).vessel
+    vd = vessel_data(spec)
+    sim = VesselSimulation(vd, Environment.realise(CALM), 0.01)
+    sim.set_displacement(roll=math.radians(2.0))
+    sim.run(1.0)
+    out = sim.point_motions()
+    assert set(out) == {"cog", "crane_base"}
+    rot = sim.rotation()
+    origin = sim.position()
+    assert_allclose(out["crane_base"][:3], origin + rot @ np.array([5.5, -4.5, 1.15]), atol=1e-9)
+    # rigid-body velocity: v_P = v_O + omega x r
+    omega = sim.velocity_world()[3:]
+    v_point = sim.velocity_world()[:3] + np.cross(omega, rot @ np.array([5.5, -4.5, 1.15]))
+    assert_allclose(out["crane_base"][3:6], v_point, atol=1e-9)
+    roll, _pitch, yaw = out["cog"][9:]
+    assert abs(roll) < math.radians(2.0) and abs(yaw) < 1e-6
+    # the crane base swings faster than the centre of gravity in roll
+    assert np.linalg.norm(out["crane_base"][6:9]) > np.linalg.norm(out["cog"][6:9])

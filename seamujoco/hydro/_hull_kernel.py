@@ -119,3 +119,65 @@ def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, gust, wind
         new_state[k] = acc
     # roll damping
     tau[3] -= p[4] * nu[3] + p[5] * abs(nu[3]) * nu[3]
+
+
+@njit(cache=True)
+def seakeeping_jacobian(c, s, rot, j):
+    """J = diag(S^T, S^T R) into j (6, 6): free-joint velocity (v world, omega body) to the
+    velocity in seakeeping axes S = Rz(psi_s), c = cos psi_s, s = sin psi_s."""
+    j[:, :] = 0.0
+    j[0, 0], j[0, 1], j[1, 0], j[1, 1], j[2, 2] = c, s, -s, c, 1.0
+    for k in range(3):
+        j[3, 3 + k] = c * rot[0, k] + s * rot[1, k]
+        j[4, 3 + k] = -s * rot[0, k] + c * rot[1, k]
+        j[5, 3 + k] = rot[2, k]
+
+
+@njit(cache=True)
+def add_added_mass(mass_matrix, m_index, m_rows, m_cols, added, j):
+    """M[index] += (J^T A J)[rows, cols]: the lower triangle of the free joint's block."""
+    aj = added @ j
+    for n in range(m_index.shape[0]):
+        r, q = m_rows[n], m_cols[n]
+        acc = 0.0
+        for k in range(6):
+            acc += j[k, r] * aj[k, q]
+        mass_matrix[m_index[n]] += acc
+
+
+@njit(cache=True, fastmath={"contract"})
+def vessel_step_kernel(t, gain, xpos, xmat, qvel, mass_matrix, m_index, m_rows, m_cols, added,
+                       slow, p, kwp, waves, xre, xim, gust, wind_table, current_table, rad_c,
+                       rad_ad, rad_bd, state, new_state, tau, external, qfrc):
+    """One vessel step between mj_step1 and mj_step2, on MuJoCo's arrays (no MuJoCo calls):
+
+    1. advance the seakeeping frame: slow += gain (x, y, heading of O - slow), gain = dt / T;
+    2. add J^T A_inf J to the free joint's block of the mass matrix (m_index: positions of
+       its lower triangle (m_rows, m_cols) in MuJoCo's sparse M), J = diag(S^T, S^T R);
+    3. hull loads in seakeeping axes (hull_loads_kernel) with nu = J q';
+    4. qfrc = (S F + F_ext, R^T (S M + M_ext)) for the free joint (force world, moment body).
+    The caller re-factorises M (mj_factorM). xmat (9,), qvel and qfrc (6,) are the free joint's.
+    """
+    rot = xmat.reshape(3, 3)
+    heading = math.atan2(rot[1, 0], rot[0, 0])
+    slow[0] += gain * (xpos[0] - slow[0])
+    slow[1] += gain * (xpos[1] - slow[1])
+    slow[2] += gain * ((heading - slow[2] + math.pi) % (2.0 * math.pi) - math.pi)
+    c, s = math.cos(slow[2]), math.sin(slow[2])
+    j = np.zeros((6, 6))
+    seakeeping_jacobian(c, s, rot, j)
+    add_added_mass(mass_matrix, m_index, m_rows, m_cols, added, j)
+    nu = j @ qvel
+    hull_loads_kernel(t, xpos, slow, rot, nu, p, kwp, waves, xre, xim, gust, wind_table,
+                      current_table, rad_c, rad_ad, rad_bd, state, new_state, tau)
+    for k in range(state.shape[0]):
+        state[k] = new_state[k]
+    fx = c * tau[0] - s * tau[1] + external[0]
+    fy = s * tau[0] + c * tau[1] + external[1]
+    fz = tau[2] + external[2]
+    mx = c * tau[3] - s * tau[4] + external[3]
+    my = s * tau[3] + c * tau[4] + external[4]
+    mz = tau[5] + external[5]
+    qfrc[0], qfrc[1], qfrc[2] = fx, fy, fz
+    for k in range(3):
+        qfrc[3 + k] = rot[0, k] * mx + rot[1, k] * my + rot[2, k] * mz

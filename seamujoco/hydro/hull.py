@@ -92,13 +92,13 @@ def hull_mesh(geom: HullGeometry, panel_size: float = 1.0) -> trimesh.Trimesh:
 
     ``panel_size`` (m) sets the spacing of stations and section points.
     """
-    n_x = max(int(math.ceil(geom.length / panel_size)), 4)
+    n_x = max(math.ceil(geom.length / panel_size), 4)
     stations = np.linspace(-geom.length / 2, geom.length / 2, n_x + 1)
     b = geom.beam / 2
     r = geom.bilge_radius
-    n_bottom = max(int(math.ceil((b - r) / panel_size)), 1)
-    n_bilge = max(int(math.ceil(0.5 * math.pi * r / panel_size)), 2) if r > 0 else 0
-    n_side = max(int(math.ceil(geom.depth / panel_size)), 2)
+    n_bottom = max(math.ceil((b - r) / panel_size), 1)
+    n_bilge = max(math.ceil(0.5 * math.pi * r / panel_size), 2) if r > 0 else 0
+    n_side = max(math.ceil(geom.depth / panel_size), 2)
     sections = [_section(geom, x, n_bottom, n_bilge, n_side) for x in stations]
     counts = {len(s) for s in sections}
     if len(counts) != 1:

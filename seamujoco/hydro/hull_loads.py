@@ -143,7 +143,9 @@ class HullLoads:
         self._xim = np.zeros((len(wv), 6))
         self._tau = np.zeros(6)
         self.dt = float(dt)
-        self._slow = None  # filtered (x, y, heading), set on the first call
+        # the seakeeping frame: O's filtered (x, y, heading), from the initial position
+        x0, y0 = spec.initial_position_m
+        self.slow = np.array([x0, y0, spec.initial_heading_rad], float)
 
     def _update_excitation(self, heading: float) -> None:
         """X (K, 6) of each component at its heading relative to the vessel; recomputed when
@@ -154,25 +156,23 @@ class HullLoads:
         self._xre, self._xim = np.ascontiguousarray(x.real), np.ascontiguousarray(x.imag)
         self._x_heading = heading
 
-    def update_frame(self, position: np.ndarray, rotation: np.ndarray) -> np.ndarray:
-        """Advance the slowly varying position and heading by one step; returns the rotation
-        Rz(psi_s) (3, 3) from seakeeping axes to world axes."""
-        heading = math.atan2(rotation[1, 0], rotation[0, 0])
-        if self._slow is None:
-            self._slow = np.array([position[0], position[1], heading])
-        else:
-            gain = self.dt / SLOW_TIME_CONSTANT
-            slow = self._slow
-            slow[0] += gain * (position[0] - slow[0])
-            slow[1] += gain * (position[1] - slow[1])
-            slow[2] += gain * ((heading - slow[2] + math.pi) % (2 * math.pi) - math.pi)
-        c, s = math.cos(self._slow[2]), math.sin(self._slow[2])
+    def seakeeping_axes(self) -> np.ndarray:
+        """Rz(psi_s) (3, 3): seakeeping axes to world axes."""
+        c, s = math.cos(self.slow[2]), math.sin(self.slow[2])
         return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+    def kernel_arguments(self) -> tuple:
+        """The arrays the compiled kernels read (and the radiation states they advance)."""
+        self._update_excitation(self.slow[2])
+        rad = self.radiation
+        return (self.params, self.k_wp, self.waves, self._xre, self._xim, self.gust,
+                self.wind_table, self.current_table, rad.c, rad.ad, rad.bd,
+                self.radiation_state, self._next_state, self._tau)
 
     def generalised_force(self, t: float, position: np.ndarray, rotation: np.ndarray,
                           velocity: np.ndarray) -> np.ndarray:
-        """All hull loads (6,) about O in seakeeping axes (see the module notes); call
-        :meth:`update_frame` first in each step.
+        """All hull loads (6,) about O in seakeeping axes (see the module notes), in the
+        current seakeeping frame (the simulation advances it each step).
 
         Parameters
         ----------
@@ -181,11 +181,7 @@ class HullLoads:
         rotation : (3, 3) body-to-world rotation
         velocity : (6,) velocity of O in seakeeping axes: (u, v, w) m/s, (p, q, r) rad/s
         """
-        self._update_excitation(self._slow[2])
-        rad = self.radiation
-        _hull_kernel.hull_loads_kernel(
-            t, position, self._slow, rotation, velocity, self.params, self.k_wp, self.waves,
-            self._xre, self._xim, self.gust, self.wind_table, self.current_table, rad.c, rad.ad,
-            rad.bd, self.radiation_state, self._next_state, self._tau)
-        self.radiation_state, self._next_state = self._next_state, self.radiation_state
+        args = self.kernel_arguments()
+        _hull_kernel.hull_loads_kernel(t, position, self.slow, rotation, velocity, *args)
+        self.radiation_state[:] = self._next_state
         return self._tau

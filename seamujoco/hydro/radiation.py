@@ -18,10 +18,11 @@ equation, as Perez & Fossen require of a retardation model:
 by vector fitting (Gustavsen & Semlyen 1999, IEEE Trans. Power Delivery 14(3)): poles relocated
 by iterated linear least squares in a partial-fraction basis, which stays well conditioned
 where polynomial (Levy / Sanathanan-Koerner) fits do not; unstable poles are reflected into
-the left half plane. The order rises from 2 until the error,
-max |K_fit - K| / max |K| over the energetic band (where the damping |B(w)| is at least 10 %
-of its peak: the frequencies at which the hull radiates energy), is below the tolerance. The fits are realised in controllable canonical form and discretised exactly for
-a zero-order hold of the velocity over one physics step.
+the left half plane. The order rises from 2 until the error, max |K_fit - K| / max |K| over
+the energetic band (where the damping |B(w)| is at least 10 % of its peak: the frequencies at
+which the hull radiates energy), is below the tolerance. Each fit is realised directly in
+real block-diagonal form (one 2x2 block per pole pair) and the whole model is discretised
+exactly for a zero-order hold of the velocity over one physics step.
 """
 
 from __future__ import annotations

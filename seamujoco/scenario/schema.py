@@ -224,7 +224,7 @@ class FlowLoadSpec(_Spec):
             if len(self.table) < 2:
                 raise ValueError("table: needs at least two rows")
             angles = [r.angle_rad for r in self.table]
-            if any(b <= a for a, b in zip(angles, angles[1:], strict=False)):
+            if any(b <= a for a, b in itertools.pairwise(angles)):
                 raise ValueError("table: angle_deg must be strictly increasing")
         return self
 

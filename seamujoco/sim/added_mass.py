@@ -21,8 +21,12 @@ Munk moments, and the slow turning of S), quadratic in the velocities; linear se
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
+
+from seamujoco.hydro._hull_kernel import add_added_mass, seakeeping_jacobian
 
 
 class AddedMassInjector:
@@ -46,22 +50,15 @@ class AddedMassInjector:
                 rows.append(r)
                 cols.append(c)
                 index.append(start + colind.index(self.dof + c))
-        self._rows = np.array(rows)
-        self._cols = np.array(cols)
-        self._index = np.array(index)
-        self._j = np.eye(6)
+        self.rows = np.array(rows)
+        self.cols = np.array(cols)
+        self.index = np.array(index)
 
-    def generalised(self, rotation: np.ndarray, axes: np.ndarray) -> np.ndarray:
-        """J^T A J for the body rotation R (3, 3) and the axes S (3, 3) of A."""
-        j = self._j
-        j[:3, :3] = axes.T
-        j[3:, 3:] = axes.T @ rotation
-        return j.T @ self.added_mass @ j
-
-    def apply(self, model: mujoco.MjModel, data: mujoco.MjData, axes: np.ndarray) -> None:
-        """After ``mj_step1``: add the added mass, given in axes S (3, 3, to world), to data.M
-        and re-factorise it."""
-        rotation = data.xmat[self.body_id].reshape(3, 3)
-        aq = self.generalised(rotation, axes)
-        data.M[self._index] += aq[self._rows, self._cols]
+    def apply(self, model: mujoco.MjModel, data: mujoco.MjData, heading: float) -> None:
+        """After ``mj_step1``: add the added mass, given in the axes Rz(heading), to data.M
+        and re-factorise it (the simulation does the same inside its compiled step)."""
+        j = np.zeros((6, 6))
+        seakeeping_jacobian(math.cos(heading), math.sin(heading),
+                            data.xmat[self.body_id].reshape(3, 3), j)
+        add_added_mass(data.M, self.index, self.rows, self.cols, self.added_mass, j)
         mujoco.mj_factorM(model, data)

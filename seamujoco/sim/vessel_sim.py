@@ -7,7 +7,8 @@ import mujoco
 import numpy as np
 
 from seamujoco.environment import Environment
-from seamujoco.hydro.hull_loads import HullLoads, rotation_to_roll_pitch_yaw
+from seamujoco.hydro._hull_kernel import vessel_step_kernel
+from seamujoco.hydro.hull_loads import SLOW_TIME_CONSTANT, HullLoads, rotation_to_roll_pitch_yaw
 from seamujoco.model.vessel import VesselHandles, vessel_spec
 from seamujoco.sim.added_mass import AddedMassInjector
 
@@ -33,7 +34,8 @@ class VesselSimulation:
                                             vessel.database.added_mass_inf)
         self.loads = HullLoads(vessel, env, dt)
         self.external = np.zeros(6)  # extra force and moment about O, world axes (crane, thrusters)
-        self.last_tau = np.zeros(6)
+        self._qfrc = np.zeros(6)
+        self._gain = dt / SLOW_TIME_CONSTANT
         mujoco.mj_forward(self.model, self.data)
 
     # ---- state ---------------------------------------------------------------------------
@@ -67,28 +69,48 @@ class VesselSimulation:
         d.qvel[:] = 0.0
         mujoco.mj_forward(self.model, d)
 
+    def point_motions(self) -> dict[str, np.ndarray]:
+        """World motions of the centre of gravity and each named point, after a step: for each
+        name an array (12,) of position (m), velocity (m/s), acceleration (m/s^2) and the
+        vessel's roll, pitch, yaw (rad)."""
+        m, d, h = self.model, self.data, self.handles
+        # after mj_step2 the positions and velocities are new but the derived quantities are
+        # those of the step's start: bring them up to date (cacc from the step's qacc)
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_comVel(m, d)
+        mujoco.mj_rnePostConstraint(m, d)
+        euler = rotation_to_roll_pitch_yaw(self.rotation())
+        out = {}
+        vel = np.zeros(6)
+        acc = np.zeros(6)
+        for name, site in h.sites.items():
+            if name == "vessel_reference":
+                continue
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, site, vel, 0)
+            mujoco.mj_objectAcceleration(m, d, mujoco.mjtObj.mjOBJ_SITE, site, acc, 0)
+            out[name.removeprefix("vessel_")] = np.concatenate(
+                [d.site_xpos[site], vel[3:], acc[3:], euler])
+        return out
+
     # ---- stepping ------------------------------------------------------------------------
     def step(self) -> None:
+        """mj_step1; seakeeping frame, added mass into M and hull loads in one compiled call
+        (seamujoco.hydro._hull_kernel.vessel_step_kernel); mj_factorM; mj_step2."""
         m, d, h = self.model, self.data, self.handles
         mujoco.mj_step1(m, d)
-        rot = d.xmat[h.body].reshape(3, 3)
-        pos = d.xpos[h.body]
-        axes = self.loads.update_frame(pos, rot)  # seakeeping axes -> world
-        self.added_mass.apply(m, d, axes)
-        v = d.qvel[h.dof:h.dof + 6]
-        nu = np.concatenate([axes.T @ v[:3], axes.T @ (rot @ v[3:])])
-        tau = self.loads.generalised_force(d.time, pos, rot, nu)
-        force = axes @ tau[:3] + self.external[:3]
-        moment = axes @ tau[3:] + self.external[3:]
-        self.last_tau = np.concatenate([force, moment])
-        # generalised force of the free joint: force in world axes, moment in body axes
-        d.qfrc_applied[h.dof:h.dof + 3] = force
-        d.qfrc_applied[h.dof + 3:h.dof + 6] = rot.T @ moment
+        am = self.added_mass
+        vessel_step_kernel(
+            d.time, self._gain, d.xpos[h.body], d.xmat[h.body], d.qvel[h.dof:h.dof + 6], d.M,
+            am.index, am.rows, am.cols, am.added_mass, self.loads.slow,
+            *self.loads.kernel_arguments(), self.external, self._qfrc)
+        d.qfrc_applied[h.dof:h.dof + 6] = self._qfrc
+        mujoco.mj_factorM(m, d)
         mujoco.mj_step2(m, d)
 
     def run(self, duration: float, record=None) -> None:
         """Step for ``duration`` seconds, calling ``record(self)`` after every step."""
-        steps = int(round(duration / self.model.opt.timestep))
+        steps = round(duration / self.model.opt.timestep)
         for _ in range(steps):
             self.step()
             if record is not None:
