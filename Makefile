@@ -1,5 +1,6 @@
 # Two commands do everything on a fresh machine (only Python 3.11+, git and apt present):
 #   make demo   installs seamujoco into .venv and runs the main job on a ready scenario
+#               (today: the shared sea and the vessel's hydrodynamics of scenarios/quick.toml)
 #   make test   installs seamujoco with its test tools into .venv and runs the tests
 PYTHON ?= python3
 VENV   ?= .venv
@@ -18,6 +19,7 @@ install: $(BIN)/python
 demo: install
 	mkdir -p $(OUT)
 	$(BIN)/seamujoco sea scenarios/quick.toml --plot $(OUT)/sea.png
+	$(BIN)/seamujoco hull info scenarios/quick.toml
 
 test: install
 	$(BIN)/python -m pytest -q $(PYTEST_ARGS)

@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -157,6 +158,25 @@ def _cmd_hull_build(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_hull_import(args: argparse.Namespace) -> int:
+    from seamujoco.hydro import bem
+    from seamujoco.hydro.vessel import vessel_data
+    from seamujoco.hydro.wamit import wamit_dataset
+    from seamujoco.scenario import Scenario, load_scenario
+
+    scenario = load_scenario(args.scenario) if args.scenario else Scenario()
+    c = scenario.constants
+    if not args.length_scale > 0:
+        raise InputError(f"--length-scale = {args.length_scale}: must be > 0 (WAMIT's ULEN)")
+    data = vessel_data(scenario.vessel, c.rho_water, c.g, load_database=False)
+    ds = wamit_dataset(args.prefix, args.length_scale, c.rho_water, c.g)
+    attrs = {**data.geometry_attrs(), "mass_kg": data.mass, "source": f"WAMIT {args.prefix}"}
+    bem.save(ds, Path(args.out), attrs)
+    print(f"written {args.out} ({ds.sizes['omega'] - 1} frequencies, "
+          f"{ds.sizes['wave_direction']} headings)")
+    return 0
+
+
 def _cmd_hull_info(args: argparse.Namespace) -> int:
     from seamujoco.hydro import rao
     from seamujoco.hydro.radiation import RadiationModel
@@ -228,6 +248,12 @@ def build_parser() -> argparse.ArgumentParser:
     build.add_argument("--finite-depth", action="store_true",
                        help="use the scenario's water depth instead of deep water")
     build.set_defaults(func=_cmd_hull_build)
+    imp = hull_sub.add_parser("import-wamit", help="a database from WAMIT .1/.3 files")
+    imp.add_argument("prefix", help="path of the WAMIT output without extension")
+    imp.add_argument("scenario", nargs="?", help="scenario whose [vessel] the data belong to")
+    imp.add_argument("--length-scale", type=float, required=True, help="WAMIT's ULEN, m")
+    imp.add_argument("--out", required=True, help="NetCDF file to write")
+    imp.set_defaults(func=_cmd_hull_import)
     info = hull_sub.add_parser("info", help="hydrostatics, natural periods, radiation fit")
     info.add_argument("scenario", nargs="?", help="scenario whose [vessel] to use")
     info.add_argument("--dt", type=float, default=0.01, help="physics time step for the fit, s")
@@ -245,3 +271,6 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("seamujoco: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # output piped into a reader that stopped (head, less)
+        sys.stdout = open(os.devnull, "w")
+        return 0

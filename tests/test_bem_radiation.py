@@ -175,3 +175,32 @@ def test_fit_report_lists_every_entry(radiation):
     lines = radiation.report()
     assert len(lines) == len(radiation.fits)
     assert all("order" in line and "%" in line for line in lines)
+
+
+def test_wamit_files_import_as_the_same_database(tmp_path, barge):
+    """Capytaine's own WAMIT export of a solved problem, read back by seamujoco's importer,
+    gives the coefficients of the dataset itself (to the files' 7 significant digits)."""
+    import capytaine as cpt
+    from capytaine.io.wamit import export_to_wamit
+
+    from seamujoco.hydro.wamit import wamit_dataset
+
+    cpt.set_logging("ERROR")
+    body = bem.capytaine_body(barge.mesh.vertices, barge.mesh.faces, (0, 0, 0))
+    ds = bem.solve(body, [0.6, 1.1], [0.0, math.pi / 3])
+    export_to_wamit(ds, str(tmp_path / "barge"), exports=("1", "3", "3fk"))
+    direct = bem.HydroDatabase.from_dataset(ds, {})
+    imported = bem.HydroDatabase.from_dataset(wamit_dataset(tmp_path / "barge", 1.0, RHO, G), {})
+    assert_allclose(imported.omega, direct.omega, rtol=1e-6)
+    assert_allclose(imported.heading, direct.heading, atol=1e-6)
+    def symmetric(m):
+        # Capytaine 3.0 writes (radiating, influenced) in WAMIT's (I, J) columns, the transpose
+        # of WAMIT's definition (force in mode I due to motion in mode J) that seamujoco reads;
+        # reciprocity makes A and B symmetric, so compare their symmetric parts
+        return 0.5 * (m + np.swapaxes(m, -1, -2))
+
+    for name in ("added_mass", "damping", "added_mass_inf", "excitation", "froude_krylov"):
+        got, want = getattr(imported, name), getattr(direct, name)
+        if name in ("added_mass", "damping", "added_mass_inf"):
+            got, want = symmetric(got), symmetric(want)
+        assert_allclose(got, want, rtol=1e-5, atol=1e-5 * np.abs(want).max(), err_msg=name)
