@@ -11,28 +11,17 @@ Best of 7 repeats: the machine is shared and its timings wander.
 
 from __future__ import annotations
 
-import math
-import time
 from pathlib import Path
 
 import mujoco
 import numpy as np
+from _timing import best_us
 
 from seamujoco import Environment, load_scenario
 from seamujoco.hydro.vessel import vessel_data
 from seamujoco.sim.vessel_sim import VesselSimulation
 
 SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "quick.toml"
-
-
-def best_us(fn, number: int, repeats: int = 7) -> float:
-    best = math.inf
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        best = min(best, (time.perf_counter() - t0) / number)
-    return best * 1e6
 
 
 def main() -> None:

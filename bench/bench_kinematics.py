@@ -11,21 +11,11 @@ MuJoCo step of a small model is measured in the same process for scale.
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
+from _timing import best_us
 
 from seamujoco import Environment
-
-
-def best_us(fn, repeats: int = 7, number: int = 2000) -> float:
-    best = math.inf
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        best = min(best, (time.perf_counter() - t0) / number)
-    return best * 1e6
 
 
 def mujoco_step_us() -> float | None:

@@ -156,11 +156,6 @@ class HullLoads:
         self._xre, self._xim = np.ascontiguousarray(x.real), np.ascontiguousarray(x.imag)
         self._x_heading = heading
 
-    def seakeeping_axes(self) -> np.ndarray:
-        """Rz(psi_s) (3, 3): seakeeping axes to world axes."""
-        c, s = math.cos(self.slow[2]), math.sin(self.slow[2])
-        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
     def kernel_arguments(self) -> tuple:
         """The arrays the compiled kernels read (and the radiation states they advance)."""
         self._update_excitation(self.slow[2])
