@@ -65,3 +65,27 @@ def wrap_angle(angle_rad: float | np.ndarray) -> float | np.ndarray:
     """Wrap an angle to [-pi, pi)."""
     return (np.asarray(angle_rad) + math.pi) % (2.0 * math.pi) - math.pi
 
+
+
+def pose_world_to_ned(x: float, y: float, yaw: float) -> np.ndarray:
+    """eta = [N, E, psi] of a world pose (x, y, yaw anticlockwise from +x): N = x, E = -y,
+    psi = -yaw (clockwise from north), wrapped to [-pi, pi)."""
+    return np.array([x, -y, float(wrap_angle(-yaw))])
+
+
+def pose_ned_to_world(eta: np.ndarray) -> tuple[float, float, float]:
+    """(x, y, yaw) of eta = [N, E, psi]."""
+    return float(eta[0]), float(-eta[1]), float(wrap_angle(-eta[2]))
+
+
+def body_z_up_from_frd(v: np.ndarray) -> np.ndarray:
+    """A body-frame triple (surge, sway, yaw) from FRD (starboard, clockwise positive) to the
+    vessel body frame of seamujoco (port, anticlockwise positive): (a, -b, -c). The map is
+    its own inverse."""
+    return np.array([v[0], -v[1], -v[2]])
+
+
+def rotation_ned(psi: float) -> np.ndarray:
+    """R(psi) (3, 3) of Fossen's 3-dof model: NED velocities = R(psi) body (u, v, r)."""
+    c, s = math.cos(psi), math.sin(psi)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])

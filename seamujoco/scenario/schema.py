@@ -229,6 +229,33 @@ class FlowLoadSpec(_Spec):
         return self
 
 
+class ThrusterSpec(_Spec):
+    """A thruster in the vessel frame (x forward, y to port, z up, from the reference point)."""
+
+    name: str
+    kind: Literal["azimuth", "tunnel"]
+    x_m: float
+    y_m: float = 0.0
+    z_m: float | None = None
+    """Default: at the keel."""
+    max_thrust_N: Positive
+    rate_N_s: Positive
+    """Largest change of each force component per second."""
+    time_constant_s: Positive = 1.0
+
+
+DEFAULT_THRUSTERS = [
+    ThrusterSpec(name="azimuth_port", kind="azimuth", x_m=-16.0, y_m=3.0, max_thrust_N=150e3,
+                 rate_N_s=50e3, time_constant_s=1.5),
+    ThrusterSpec(name="azimuth_starboard", kind="azimuth", x_m=-16.0, y_m=-3.0,
+                 max_thrust_N=150e3, rate_N_s=50e3, time_constant_s=1.5),
+    ThrusterSpec(name="tunnel_fore", kind="tunnel", x_m=15.0, max_thrust_N=80e3,
+                 rate_N_s=40e3, time_constant_s=1.0),
+    ThrusterSpec(name="tunnel_aft_of_fore", kind="tunnel", x_m=13.0, max_thrust_N=80e3,
+                 rate_N_s=40e3, time_constant_s=1.0),
+]
+
+
 class VesselSpec(_Spec):
     """The vessel: hull shape and size, mass properties, hydrodynamic database, damping.
 
@@ -261,6 +288,9 @@ class VesselSpec(_Spec):
     wind: FlowLoadSpec = FlowLoadSpec(cx=0.8, cy=0.9, cn=0.05)
     current: FlowLoadSpec = FlowLoadSpec(cx=1.0, cy=1.0, cn=0.05)
     named_points: dict[str, Vector3] = {}
+    thrusters: list[ThrusterSpec] = DEFAULT_THRUSTERS
+    """Default: two azimuths aft (150 kN) and two bow tunnels (80 kN): a choice for the
+    paper's barge, which the paper does not give."""
     initial_position_m: Annotated[list[float], Field(min_length=2, max_length=2)] = [0.0, 0.0]
     initial_heading_rad: Degrees = Field(0.0, alias="initial_heading_deg")
 
@@ -273,6 +303,36 @@ class VesselSpec(_Spec):
         if self.depth_m >= self.length_m or self.beam_m >= self.length_m:
             raise ValueError("length_m: must exceed the beam and the depth")
         return self
+
+
+class SetPointSpec(_Spec):
+    north_m: float = 0.0
+    east_m: float = 0.0
+    heading_rad: Degrees = Field(0.0, alias="heading_deg")
+    """Clockwise from north (NED), degrees in the file."""
+
+
+class DPSpec(_Spec):
+    """Dynamic positioning (seamujoco.control): switches and tuning. NED at the boundary."""
+
+    mode: Literal["filtered", "measured", "off"] = "filtered"
+    """filtered: with the wave filter; measured: DP on the raw measurements; off: drifting."""
+    allocation: Literal["thrusters", "direct"] = "thrusters"
+    """thrusters: allocation to the vessel's thrusters; direct: tau on the hull (the paper)."""
+    control_period_s: Positive = 0.1
+    set_point: SetPointSpec | None = None
+    """Default: the vessel's initial position and heading."""
+    natural_period_s: Annotated[list[Positive], Field(min_length=3, max_length=3)] = [
+        100.0, 100.0, 80.0]
+    damping_ratio: Annotated[float, Field(gt=0, le=2)] = 0.8
+    integral_ratio: Annotated[float, Field(ge=0, le=1)] = 0.1
+    bias_feedforward: bool = False
+    peak_period_s: Positive | None = None
+    """Wave filter tuning; default: the sea's Tp (or 10 s in calm water)."""
+    heading_priority: Positive = 1.0e4
+    position_noise_m: NonNegative = 0.0
+    heading_noise_rad: Annotated[float, Field(ge=0, allow_inf_nan=False),
+                                 AfterValidator(math.radians)] = Field(0.0, alias="heading_noise_deg")
 
 
 class EnvironmentSpec(_Spec):
@@ -302,6 +362,7 @@ class Scenario(EnvironmentSpec):
 
     title: str = ""
     vessel: VesselSpec = VesselSpec()
+    dp: DPSpec = DPSpec()
 
 
 def to_input_dict(spec: BaseModel) -> dict:

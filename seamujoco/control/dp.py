@@ -1,0 +1,147 @@
+"""Dynamic positioning: reference model -> wave filter -> PID -> thrust allocation, sampled at
+the control period. NED at the boundary (eta = [N, E, psi], nu = [u, v, r], tau = [X, Y, N]
+in body FRD); no reference to the plant's internals.
+
+PID of paper eq. 7 on the filtered signals:
+    tau = R(psi^)^T [K_p e + K_d e' + K_i int e dt],   e = eta_d - eta^,  e' = eta_d' - R(psi^) nu^
+Gains by pole placement on the low-frequency model M nu' + D nu = tau (Fossen 2011, §12.2):
+    K_p = w_n^2 M,  K_d = 2 zeta w_n M - D,  K_i = (w_n / 10) K_p
+so that each dof's closed loop is s^3 + 2 zeta w_n s^2 + w_n^2 s + w_n^3 / 10 = 0 (the
+integral ratio settable). Anti-windup: the integral stops while the allocation saturates and
+is bounded by the thrusters' capacity. Optional bias feed-forward tau_ff = -R^T b^.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from seamujoco.control.allocation import ThrustAllocator
+from seamujoco.control.observer import PassiveObserver
+from seamujoco.control.reference import ReferenceModel
+from seamujoco.conventions import rotation_ned, wrap_angle
+
+MODES = ("filtered", "measured", "off")
+
+
+def pole_placement(mass: np.ndarray, damping: np.ndarray, natural_period, damping_ratio: float,
+                   integral_ratio: float = 0.1):
+    """(K_p, K_d, K_i) diagonal (3, 3) for the natural periods (s) of the three dofs."""
+    wn = 2.0 * math.pi / np.asarray(natural_period, float) * np.ones(3)
+    m = np.diag(mass)
+    d = np.diag(damping)
+    kp = np.diag(wn**2 * m)
+    kd = np.diag(np.maximum(2.0 * damping_ratio * wn * m - d, 0.0))
+    ki = np.diag(integral_ratio * wn * wn**2 * m)
+    return kp, kd, ki
+
+
+@dataclass
+class DPRecord:
+    """What the DP system did at one control step (NED / body FRD, SI)."""
+
+    time: float
+    set_point: np.ndarray
+    eta_d: np.ndarray
+    eta_hat: np.ndarray
+    nu_hat: np.ndarray
+    bias: np.ndarray
+    tau_command: np.ndarray
+    tau_delivered: np.ndarray
+    forces: np.ndarray
+    saturated: bool
+
+
+@dataclass
+class DPController:
+    """mass, damping (3, 3): the vessel's low-frequency model (body FRD) the DP is tuned on;
+    eta0: initial pose (NED); allocator: None to apply tau directly (the paper's set-up)."""
+
+    mass: np.ndarray
+    damping: np.ndarray
+    eta0: np.ndarray
+    control_period: float = 0.1
+    mode: str = "filtered"
+    natural_period: tuple = (100.0, 100.0, 80.0)
+    damping_ratio: float = 0.8
+    integral_ratio: float = 0.1
+    peak_period: float = 10.0
+    reference_period: tuple = (60.0, 60.0, 40.0)
+    max_velocity: tuple = (0.3, 0.3, math.radians(1.0))
+    max_acceleration: tuple = (0.02, 0.02, math.radians(0.1))
+    bias_feedforward: bool = False
+    use_reference_model: bool = True
+    allocator: ThrustAllocator | None = None
+    set_point: np.ndarray | None = None
+    records: list = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        if self.mode not in MODES:
+            raise ValueError(f"DP mode must be one of {MODES}")
+        self.eta0 = np.asarray(self.eta0, float)
+        self.set_point = self.eta0.copy() if self.set_point is None else np.asarray(self.set_point, float)
+        self.kp, self.kd, self.ki = pole_placement(self.mass, self.damping, self.natural_period,
+                                                   self.damping_ratio, self.integral_ratio)
+        self.reference = ReferenceModel(self.eta0, self.reference_period, 1.0, self.max_velocity,
+                                        self.max_acceleration)
+        self.observer = PassiveObserver(self.mass, self.damping, self.peak_period, self.eta0)
+        self.integral = np.zeros(3)
+        self.tau = np.zeros(3)
+        self._last_y = None
+        capacity = (np.array([sum(t.max_thrust for t in self.allocator.thrusters)] * 2
+                             + [sum(t.max_thrust * math.hypot(t.x, t.y)
+                                    for t in self.allocator.thrusters)])
+                    if self.allocator is not None else np.full(3, np.inf))
+        self.integral_limit = np.divide(capacity, np.diag(self.ki), out=np.full(3, np.inf),
+                                        where=np.diag(self.ki) > 0)
+
+    def update(self, t: float, y: np.ndarray) -> np.ndarray:
+        """One control step with the measured pose y (NED); returns the thrust forces (or tau
+        when applied directly) and records the step."""
+        dt = self.control_period
+        y = np.asarray(y, float)
+        if self.mode == "off":
+            self.tau = np.zeros(3)
+            self._record(t, y, np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3), False,
+                         np.zeros(0 if self.allocator is None else self.allocator.n))
+            return self.records[-1].forces if self.allocator is not None else self.tau
+        if self.use_reference_model:
+            eta_d, vel_d, _ = self.reference.update(self.set_point, dt)
+        else:  # the raw set-point (to see the regulator's own closed loop)
+            eta_d, vel_d = self.set_point.copy(), np.zeros(3)
+        eta_obs, nu_obs, bias = self.observer.update(y, self.tau, dt)
+        if self.mode == "filtered":
+            eta_hat, nu_hat = eta_obs, nu_obs
+        else:  # no wave filter: the measurement and its finite difference
+            eta_hat = y
+            prev = y if self._last_y is None else self._last_y
+            d = y - prev
+            d[2] = wrap_angle(d[2])
+            nu_hat = rotation_ned(y[2]).T @ (d / dt)
+        self._last_y = y
+        e = eta_d - eta_hat
+        e[2] = wrap_angle(e[2])
+        rot = rotation_ned(eta_hat[2])
+        e_dot = vel_d - rot @ nu_hat
+        tau = rot.T @ (self.kp @ e + self.kd @ e_dot + self.ki @ self.integral)
+        if self.bias_feedforward:
+            tau -= rot.T @ bias
+        if self.allocator is None:
+            forces, delivered, saturated = tau, tau, False
+        else:
+            forces, delivered, saturated = self.allocator.allocate(tau, dt)
+        if not saturated:
+            self.integral = np.clip(self.integral + e * dt, -self.integral_limit,
+                                    self.integral_limit)
+        self.tau = delivered
+        self._record(t, eta_d, eta_hat, nu_hat, bias, tau, saturated, forces, delivered)
+        return forces
+
+    def _record(self, t, eta_d, eta_hat, nu_hat, bias, tau, saturated, forces, delivered=None):
+        self.records.append(DPRecord(t, self.set_point.copy(), np.asarray(eta_d).copy(),
+                                     np.asarray(eta_hat).copy(), np.asarray(nu_hat).copy(),
+                                     np.asarray(bias).copy(), np.asarray(tau).copy(),
+                                     np.asarray(tau if delivered is None else delivered).copy(),
+                                     np.asarray(forces).copy(), bool(saturated)))

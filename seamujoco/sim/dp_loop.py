@@ -1,0 +1,123 @@
+"""The vessel on DP: the plant (MuJoCo vessel + thrusters) stepped at the physics time step,
+the controller (seamujoco.control.dp) sampled at its control period. The controller sees only
+the measured pose (with the scenario's sensor noise, from the seed's "sensors" stream) and
+returns forces; the thrusters deliver them with their own dynamics."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from seamujoco.control.allocation import ThrustAllocator, Thruster
+from seamujoco.control.dp import DPController
+from seamujoco.conventions import pose_world_to_ned, rng_for
+from seamujoco.hydro.rao import low_frequency_model
+from seamujoco.sim.thrusters import ThrusterPlant, direct_body_load
+from seamujoco.sim.vessel_sim import VesselSimulation
+
+
+def thruster_layout(vessel) -> list[Thruster]:
+    """The vessel's thrusters in body FRD (y to starboard) for the allocation."""
+    return [Thruster(t.name, t.kind, t.x_m, -t.y_m, t.max_thrust_N, t.rate_N_s)
+            for t in vessel.spec.thrusters]
+
+
+class DPSimulation:
+    """Parameters: sim (VesselSimulation), dp (DPSpec), peak_period (s) for the wave filter,
+    seed for the sensor noise."""
+
+    def __init__(self, sim: VesselSimulation, dp, peak_period: float = 10.0, seed: int = 0) -> None:
+        self.sim = sim
+        self.spec = dp
+        vessel = sim.vessel
+        dt = sim.model.opt.timestep
+        ratio = dp.control_period_s / dt
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ValueError(f"dp.control_period_s = {dp.control_period_s}: must be a whole "
+                             f"multiple of the physics time step {dt}")
+        self.steps_per_control = round(ratio)
+        mass, damping = low_frequency_model(vessel)
+        eta0 = pose_world_to_ned(*self._world_pose())
+        set_point = (None if dp.set_point is None else
+                     np.array([dp.set_point.north_m, dp.set_point.east_m, dp.set_point.heading_rad]))
+        allocator = None
+        self.thrusters = None
+        if dp.allocation == "thrusters":
+            layout = thruster_layout(vessel)
+            allocator = ThrustAllocator(layout, vessel.geometry.length, dp.heading_priority)
+            heights = [t.z_m if t.z_m is not None else -vessel.geometry.draft
+                       for t in vessel.spec.thrusters]
+            self.thrusters = ThrusterPlant(allocator, [t.time_constant_s for t in
+                                                       vessel.spec.thrusters], heights)
+        self.controller = DPController(
+            mass, damping, eta0, dp.control_period_s, dp.mode, tuple(dp.natural_period_s),
+            dp.damping_ratio, dp.integral_ratio, dp.peak_period_s or peak_period,
+            bias_feedforward=dp.bias_feedforward, allocator=allocator, set_point=set_point)
+        self.rng = rng_for(seed, "sensors")
+        self._direct = np.zeros(3)
+        self.measurements: list[np.ndarray] = []
+        self.times: list[float] = []
+
+    def _world_pose(self) -> tuple[float, float, float]:
+        m = self.sim.motions()
+        return m[0], m[1], m[5]
+
+    def measure(self) -> np.ndarray:
+        """The pose the DP sees: NED, with position and heading noise."""
+        eta = pose_world_to_ned(*self._world_pose())
+        s = self.spec
+        if s.position_noise_m > 0 or s.heading_noise_rad > 0:
+            eta = eta + self.rng.normal(0.0, 1.0, 3) * np.array(
+                [s.position_noise_m, s.position_noise_m, s.heading_noise_rad])
+        return eta
+
+    def step(self, k: int) -> None:
+        sim = self.sim
+        dt = sim.model.opt.timestep
+        if k % self.steps_per_control == 0:
+            y = self.measure()
+            self.measurements.append(y)
+            self.times.append(sim.data.time)
+            out = self.controller.update(sim.data.time, y)
+            if self.thrusters is not None:
+                self.thrusters.command = out
+            else:
+                self._direct = out
+        if self.thrusters is not None:
+            self.thrusters.step(dt)
+            force_b, moment_b = self.thrusters.body_load()
+        else:
+            force_b, moment_b = direct_body_load(self._direct)
+        rot = sim.rotation()
+        sim.external[:3] = rot @ force_b
+        sim.external[3:] = rot @ moment_b
+        sim.step()
+
+    def run(self, duration: float) -> None:
+        dt = self.sim.model.opt.timestep
+        start = int(round(self.sim.data.time / dt))
+        for k in range(start, start + int(round(duration / dt))):
+            self.step(k)
+
+    def history(self) -> dict[str, np.ndarray]:
+        """Per control step: time, measured eta, eta_d, eta_hat, nu_hat, bias, tau commanded and
+        delivered, forces (NED / body FRD)."""
+        recs = self.controller.records
+        return {
+            "time": np.array(self.times),
+            "eta_measured": np.array(self.measurements),
+            "set_point": np.array([r.set_point for r in recs]),
+            "eta_d": np.array([r.eta_d for r in recs]),
+            "eta_hat": np.array([r.eta_hat for r in recs]),
+            "nu_hat": np.array([r.nu_hat for r in recs]),
+            "bias": np.array([r.bias for r in recs]),
+            "tau_command": np.array([r.tau_command for r in recs]),
+            "tau_delivered": np.array([r.tau_delivered for r in recs]),
+            "forces": np.array([r.forces for r in recs]),
+            "saturated": np.array([r.saturated for r in recs]),
+        }
+
+
+def heading_error(a: float, b: float) -> float:
+    return (a - b + math.pi) % (2 * math.pi) - math.pi

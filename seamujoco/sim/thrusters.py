@@ -1,0 +1,56 @@
+"""The thrusters as part of the plant: first-order dynamics from the allocated force to the
+delivered force, and the force and moment they put on the hull.
+
+    f' = (f_cmd - f) / T_thruster      (integrated exactly over each physics step)
+
+Forces are given per allocation component in body FRD (the controller's frame); on the hull
+they act at the thruster's position (x forward, y to port, z up in the vessel frame).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from seamujoco.control.allocation import ThrustAllocator
+
+
+class ThrusterPlant:
+    """allocator: the layout (owner of each force component); time_constants (n_thrusters,) s;
+    heights (n_thrusters,): z of each thruster in the vessel frame, m."""
+
+    def __init__(self, allocator: ThrustAllocator, time_constants, heights) -> None:
+        self.allocator = allocator
+        tc = np.asarray(time_constants, float)
+        self.time_constant = tc[allocator.owner]
+        self.force = np.zeros(allocator.n)
+        self.command = np.zeros(allocator.n)
+        # each component's direction and lever in the vessel frame (z up, y to port)
+        self.direction = np.zeros((allocator.n, 3))
+        self.lever = np.zeros((allocator.n, 3))
+        at = 0
+        for t, z in zip(allocator.thrusters, heights, strict=True):
+            comps = ([(1.0, 0.0), (0.0, 1.0)] if t.kind == "azimuth" else [(0.0, 1.0)])
+            for fx, fy in comps:
+                self.direction[at] = (fx, -fy, 0.0)  # FRD starboard -> port-positive y
+                self.lever[at] = (t.x, -t.y, z)
+                at += 1
+        self.arm = np.cross(self.lever, self.direction)  # moment per newton of each component
+
+    def step(self, dt: float) -> None:
+        decay = np.exp(-dt / self.time_constant)
+        self.force = self.command + (self.force - self.command) * decay
+
+    def body_load(self) -> tuple[np.ndarray, np.ndarray]:
+        """Force and moment about O (vessel frame, z up) of the delivered thrust."""
+        return self.force @ self.direction, self.force @ self.arm
+
+
+def direct_body_load(tau_frd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The paper's set-up: tau = [X, Y, N] (body FRD) applied at O as force and moment."""
+    return np.array([tau_frd[0], -tau_frd[1], 0.0]), np.array([0.0, 0.0, -tau_frd[2]])
+
+
+def heading_of(rotation: np.ndarray) -> float:
+    return math.atan2(rotation[1, 0], rotation[0, 0])
