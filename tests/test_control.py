@@ -28,9 +28,12 @@ def test_allocation_reproduces_tau_exactly_when_no_thruster_saturates():
         f, delivered, saturated = alloc.allocate(tau, 0.1)
         assert not saturated
         assert_allclose(delivered, tau, rtol=1e-10, atol=1e-6)
-        # thruster commands: azimuth thrust within its limit, angles as atan2(f_y, f_x)
-        for (thrust, angle), t in zip(alloc.thruster_commands(f), LAYOUT, strict=True):
-            assert abs(thrust) <= t.max_thrust
+        # thruster commands: each azimuth's thrust and angle give back its two components
+        commands = alloc.thruster_commands(f)
+        for k, (thrust, angle) in enumerate(commands[:2]):
+            assert_allclose([thrust * math.cos(angle), thrust * math.sin(angle)],
+                            f[2 * k:2 * k + 2], atol=1e-6)
+        assert [c[0] for c in commands[2:]] == pytest.approx(list(f[4:]))
 
 
 def test_allocation_degrades_gracefully_with_heading_priority():

@@ -96,8 +96,8 @@ class DPSimulation:
 
     def run(self, duration: float) -> None:
         dt = self.sim.model.opt.timestep
-        start = int(round(self.sim.data.time / dt))
-        for k in range(start, start + int(round(duration / dt))):
+        start = round(self.sim.data.time / dt)
+        for k in range(start, start + round(duration / dt)):
             self.step(k)
 
     def history(self) -> dict[str, np.ndarray]:
