@@ -103,13 +103,15 @@ def free_decay(vessel, x0: np.ndarray, t: np.ndarray, roll_damping_linear: float
     return np.asarray(x0, float) + y
 
 
-def low_frequency_model(vessel, reference_speed: float = 0.5, rho: float = 1025.0):
+def low_frequency_model(vessel, current_speed: float = 0.0, rho: float = 1025.0):
     """(M, D) (3, 3) of the horizontal low-frequency model in body FRD (surge, sway, yaw) that
-    DP is tuned on: M = M_rb + A at the database's lowest frequency; D linearised from the
-    current coefficients at ``reference_speed`` (m/s): d F / d u of 1/2 rho C A u^2, and for
-    yaw the sway drag spread along the hull, rho C_y T u L^3 / 12. Sign changes of FRD cancel
-    on the diagonal."""
+    DP is tuned on: M = M_rb + A at the database's lowest frequency; D = B at that frequency
+    plus the current load linearised about the current speed U (m/s): d F / d u of
+    1/2 rho C A u^2 = rho C A U, and for yaw the sway drag spread along the hull,
+    rho C_y T U L^3 / 12. (In still water the hull's quadratic drag has no linear part.)
+    Sign changes of FRD cancel on the diagonal."""
     db = vessel.database
+    reference_speed = current_speed
     m6 = rigid_body_mass(vessel) + db.added_mass[0]
     idx = [0, 1, 5]
     mass = np.diag([m6[i, i] for i in idx])
@@ -117,7 +119,8 @@ def low_frequency_model(vessel, reference_speed: float = 0.5, rho: float = 1025.
     cur = vessel.spec.current
     front = cur.frontal_area_m2 or g.beam * g.draft
     lateral = cur.lateral_area_m2 or g.length * g.draft
-    damping = np.diag([rho * cur.cx * front * reference_speed,
-                       rho * cur.cy * lateral * reference_speed,
-                       rho * cur.cy * g.draft * reference_speed * g.length**3 / 12.0])
+    b6 = db.damping[0]
+    damping = np.diag([b6[0, 0] + rho * cur.cx * front * reference_speed,
+                       b6[1, 1] + rho * cur.cy * lateral * reference_speed,
+                       b6[5, 5] + rho * cur.cy * g.draft * reference_speed * g.length**3 / 12.0])
     return mass, damping

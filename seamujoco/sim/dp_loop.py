@@ -37,7 +37,10 @@ class DPSimulation:
             raise ValueError(f"dp.control_period_s = {dp.control_period_s}: must be a whole "
                              f"multiple of the physics time step {dt}")
         self.steps_per_control = round(ratio)
-        mass, damping = low_frequency_model(vessel)
+        depth = vessel.geometry.draft / 2
+        current = sim.env.current_velocity(np.array([[0.0, 0.0, -depth]]))[0]
+        mass, damping = low_frequency_model(vessel, float(np.hypot(current[0], current[1])),
+                                            sim.env.constants.rho_water)
         eta0 = pose_world_to_ned(*self._world_pose())
         set_point = (None if dp.set_point is None else
                      np.array([dp.set_point.north_m, dp.set_point.east_m, dp.set_point.heading_rad]))
@@ -58,6 +61,7 @@ class DPSimulation:
         self._direct = np.zeros(3)
         self.measurements: list[np.ndarray] = []
         self.times: list[float] = []
+        self.actual_forces: list[np.ndarray] = []
 
     def _world_pose(self) -> tuple[float, float, float]:
         m = self.sim.motions()
@@ -81,6 +85,7 @@ class DPSimulation:
             self.times.append(sim.data.time)
             out = self.controller.update(sim.data.time, y)
             if self.thrusters is not None:
+                self.actual_forces.append(self.thrusters.force.copy())
                 self.thrusters.command = out
             else:
                 self._direct = out
@@ -101,10 +106,18 @@ class DPSimulation:
             self.step(k)
 
     def history(self) -> dict[str, np.ndarray]:
-        """Per control step: time, measured eta, eta_d, eta_hat, nu_hat, bias, tau commanded and
-        delivered, forces (NED / body FRD)."""
+        """Per control step: time, measured eta, set-point, eta_d (reference), eta_hat, nu_hat,
+        bias, tau commanded, tau allocated and tau the thrusters actually gave (their lag), the
+        allocated force components, and each thruster's thrust and angle (NED / body FRD)."""
         recs = self.controller.records
-        return {
+        extra = {}
+        alloc = self.controller.allocator
+        if alloc is not None:
+            actual = np.array(self.actual_forces)
+            commands = np.array([alloc.thruster_commands(r.forces) for r in recs])
+            extra = {"tau_actual": actual @ alloc.b.T,
+                     "thrust_N": commands[:, :, 0], "thrust_angle_rad": commands[:, :, 1]}
+        return {**extra,
             "time": np.array(self.times),
             "eta_measured": np.array(self.measurements),
             "set_point": np.array([r.set_point for r in recs]),

@@ -1,0 +1,162 @@
+"""The vessel on DP in MuJoCo: station keeping against current and wind, the wave filter in
+irregular waves, and the step response against the pole placement."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy import signal
+
+from seamujoco import Environment
+from seamujoco.control.dp import pole_placement
+from seamujoco.hydro.rao import low_frequency_model
+from seamujoco.hydro.vessel import vessel_data
+from seamujoco.scenario import Scenario
+from seamujoco.sim.dp_loop import DPSimulation
+from seamujoco.sim.vessel_sim import VesselSimulation
+
+CURRENT = {"speed_m_s": 0.5, "direction_deg": 30.0}
+WIND = {"speed_m_s": 5.0, "direction_deg": 60.0}
+MAX_THRUST = 150e3
+
+
+@pytest.fixture(scope="module")
+def barge():
+    return vessel_data(Scenario().vessel)
+
+
+def run(barge, env_spec, dp_spec, duration, peak_period=10.0):
+    sim = VesselSimulation(barge, Environment.realise(env_spec), 0.01)
+    dp = DPSimulation(sim, Scenario(dp=dp_spec).dp, peak_period=peak_period)
+    dp.run(duration)
+    return dp
+
+
+def test_station_keeping_in_current_and_wind(barge):
+    dp = run(barge, {"current": CURRENT, "wind": WIND}, {}, 900.0)
+    h = dp.history()
+    t, eta = h["time"], h["eta_measured"]
+    offset = np.hypot(eta[:, 0], eta[:, 1])
+    assert offset.max() > 1.0  # the current and wind did push the barge off
+    at = {s: offset[np.searchsorted(t, s)] for s in (600.0, 899.0)}
+    assert at[899.0] < 0.15 and at[899.0] < at[600.0]  # integral action removes the offset
+    assert abs(math.degrees(eta[-1, 2])) < 0.2
+    last = t > 700.0
+    # no limit cycle: the position and the thrust settle
+    assert eta[last, :2].std(axis=0).max() < 0.05
+    assert h["tau_command"][last, :2].std(axis=0).max() < 0.01 * MAX_THRUST
+    assert not h["saturated"][last].any()
+
+
+def _band_energy(x, fs, band):
+    f, p = signal.welch(x, fs=fs, nperseg=4096)
+    w = 2 * np.pi * f
+    return p[(w > band[0]) & (w < band[1])].sum()
+
+
+@pytest.fixture(scope="module")
+def wave_runs(barge):
+    env = {"sea": {"hs_m": 2.5, "tp_s": 10.0, "direction_deg": 200.0, "components": 60,
+                   "discretisation": "random_in_bin"},
+           "current": CURRENT, "wind": WIND, "seed": 3}
+    return {mode: run(barge, env, {"mode": mode}, 900.0).history()
+            for mode in ("filtered", "measured")}
+
+
+def test_wave_filter_removes_the_wave_frequency_motion(wave_runs):
+    """Paper Fig. 4: the filtered position carries at least 10 x less energy at wave
+    frequencies (0.3-1.6 rad/s, Hs 2.5 m, Tp 10 s) than the measured one, while the
+    low-frequency parts (below 0.05 rad/s) agree."""
+    h = wave_runs["filtered"]
+    sel = h["time"] > 200.0
+    fs = 10.0
+    b, a = signal.butter(2, 0.05 / (math.pi * fs))
+    for dof in range(3):
+        measured, filtered = h["eta_measured"][:, dof], h["eta_hat"][:, dof]
+        ratio = (_band_energy(measured[sel], fs, (0.3, 1.6))
+                 / _band_energy(filtered[sel], fs, (0.3, 1.6)))
+        assert ratio >= 10.0, (dof, ratio)
+        slow_m = signal.filtfilt(b, a, measured)[sel]
+        slow_f = signal.filtfilt(b, a, filtered)[sel]
+        assert np.corrcoef(slow_m, slow_f)[0, 1] > 0.98
+        assert np.std(slow_m - slow_f) < 0.25 * np.std(slow_m)
+
+
+def test_thrust_demand_has_no_first_order_oscillation(wave_runs):
+    fs = 10.0
+    for mode, h in wave_runs.items():
+        sel = h["time"] > 200.0
+        f, p = signal.welch(h["tau_command"][sel, 0], fs=fs, nperseg=4096)
+        w = 2 * np.pi * f
+        band = (w > 0.3) & (w < 1.6)
+        wave_std = math.sqrt(p[band].sum() * (f[1] - f[0]))
+        if mode == "filtered":
+            filtered_std = wave_std
+            assert wave_std < 0.01 * MAX_THRUST
+        else:
+            measured_std = wave_std
+    # without the wave filter the DP chases the waves
+    assert measured_std > 10.0 * filtered_std
+
+
+def _step_metrics(t, y):
+    overshoot = y.max() - 1.0
+    outside = np.flatnonzero(np.abs(y - 1.0) > 0.02)
+    return overshoot, t[outside[-1] + 1]
+
+
+@pytest.mark.parametrize("dof,size", [(0, 5.0), (1, 5.0), (2, math.radians(5.0))])
+def test_step_response_follows_the_pole_placement(barge, dof, size):
+    """A set-point step, regulated without the reference model in calm water: overshoot and
+    2 % settling time within 20 % of those of the designed closed loop
+    (m s^3 + (d + k_d) s^2 + k_p s + k_i) on the model the gains were placed on."""
+    set_point = {"north_m": size if dof == 0 else 0.0, "east_m": size if dof == 1 else 0.0,
+                 "heading_deg": math.degrees(size) if dof == 2 else 0.0}
+    spec = {"mode": "measured", "set_point": set_point, "damping_ratio": 0.7}
+    sim = VesselSimulation(barge, Environment.realise({}), 0.01)
+    dp = DPSimulation(sim, Scenario(dp=spec).dp)
+    dp.controller.use_reference_model = False
+    dp.run(600.0)
+    h = dp.history()
+    t, y = h["time"], h["eta_measured"][:, dof] / size
+    mass, damping = low_frequency_model(barge, 0.0)
+    kp, kd, ki = pole_placement(mass, damping, (100.0, 100.0, 80.0), 0.7, 0.1)
+    i = dof
+    designed = signal.lti([kp[i, i], ki[i, i]],
+                          [mass[i, i], damping[i, i] + kd[i, i], kp[i, i], ki[i, i]])
+    _, y_design = signal.step(designed, T=t)
+    (over, settle), (over_d, settle_d) = _step_metrics(t, y), _step_metrics(t, y_design)
+    assert over == pytest.approx(over_d, rel=0.2)
+    assert settle == pytest.approx(settle_d, rel=0.2)
+
+
+def test_dp_off_drifts_and_direct_thrust_holds(barge):
+    env = {"current": CURRENT}
+    off = run(barge, env, {"mode": "off"}, 200.0).history()
+    direct = run(barge, env, {"allocation": "direct"}, 200.0).history()
+    assert np.all(off["tau_command"] == 0.0)
+    drift = off["eta_measured"][-1, :2]
+    # the current sets north-east-ish in world (30 deg anticlockwise from +x): north +, east -
+    assert drift[0] > 5.0 and drift[1] < -2.0
+    held = np.hypot(*direct["eta_measured"][-1, :2])
+    assert held < 0.2 * np.hypot(*drift)
+    assert "thrust_N" not in direct  # the paper's set-up: tau straight onto the hull
+
+
+def test_thruster_outputs_and_lag(barge):
+    dp = run(barge, {"current": CURRENT}, {}, 60.0)
+    h = dp.history()
+    assert h["thrust_N"].shape == (len(h["time"]), 4)
+    assert np.all(np.abs(h["thrust_N"][:, :2]) <= MAX_THRUST * (1 + 1e-9))
+    # the thrusters' first-order lag: what they give trails what was allocated
+    late = h["time"] > 30.0
+    assert np.allclose(h["tau_actual"][late], h["tau_delivered"][late], rtol=0.05, atol=2e3)
+    assert not np.allclose(h["tau_actual"][:20], h["tau_delivered"][:20], atol=1.0)
+
+
+def test_measurement_noise_is_seeded(barge):
+    spec = {"position_noise_m": 0.5, "heading_noise_deg": 0.2}
+    a = run(barge, {}, spec, 5.0).history()["eta_measured"]
+    b = run(barge, {}, spec, 5.0).history()["eta_measured"]
+    np.testing.assert_array_equal(a, b)
+    assert a[:, 0].std() > 0.1
