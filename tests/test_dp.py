@@ -39,13 +39,20 @@ def test_station_keeping_in_current_and_wind(barge):
     offset = np.hypot(eta[:, 0], eta[:, 1])
     assert offset.max() > 1.0  # the current and wind did push the barge off
     at = {s: offset[np.searchsorted(t, s)] for s in (600.0, 899.0)}
-    assert at[899.0] < 0.15 and at[899.0] < at[600.0]  # integral action removes the offset
+    assert at[899.0] < 0.05 and at[899.0] < at[600.0]  # integral action removes the offset
     assert abs(math.degrees(eta[-1, 2])) < 0.2
     last = t > 700.0
     # no limit cycle: the position and the thrust settle
     assert eta[last, :2].std(axis=0).max() < 0.05
     assert h["tau_command"][last, :2].std(axis=0).max() < 0.01 * MAX_THRUST
     assert not h["saturated"][last].any()
+    # the wave filter's bias estimate has found the environment's load: at rest, the thrust
+    # balances it (tau = -R^T b)
+    psi = eta[-1, 2]
+    c, s_ = math.cos(psi), math.sin(psi)
+    bias_body = np.array([[c, s_, 0], [-s_, c, 0], [0, 0, 1]]) @ h["bias"][-1]
+    np.testing.assert_allclose(h["tau_delivered"][-1], -bias_body,
+                               atol=0.05 * np.abs(h["tau_delivered"][-1]).max())
 
 
 def _band_energy(x, fs, band):
@@ -66,7 +73,9 @@ def wave_runs(barge):
 def test_wave_filter_removes_the_wave_frequency_motion(wave_runs):
     """Paper Fig. 4: the filtered position carries at least 10 x less energy at wave
     frequencies (0.3-1.6 rad/s, Hs 2.5 m, Tp 10 s) than the measured one, while the
-    low-frequency parts (below 0.05 rad/s) agree."""
+    low-frequency parts (below 0.05 rad/s) agree: for north and east within a quarter of the
+    slow motion's standard deviation; for the heading, whose slow motion the DP keeps small
+    (0.4 deg against 0.9 deg of wave motion), within 0.2 deg."""
     h = wave_runs["filtered"]
     sel = h["time"] > 200.0
     fs = 10.0
@@ -78,8 +87,12 @@ def test_wave_filter_removes_the_wave_frequency_motion(wave_runs):
         assert ratio >= 10.0, (dof, ratio)
         slow_m = signal.filtfilt(b, a, measured)[sel]
         slow_f = signal.filtfilt(b, a, filtered)[sel]
-        assert np.corrcoef(slow_m, slow_f)[0, 1] > 0.98
-        assert np.std(slow_m - slow_f) < 0.25 * np.std(slow_m)
+        if dof < 2:
+            assert np.corrcoef(slow_m, slow_f)[0, 1] > 0.98
+            assert np.std(slow_m - slow_f) < 0.25 * np.std(slow_m)
+        else:
+            assert np.corrcoef(slow_m, slow_f)[0, 1] > 0.95
+            assert np.std(slow_m - slow_f) < math.radians(0.2)
 
 
 def test_thrust_demand_has_no_first_order_oscillation(wave_runs):

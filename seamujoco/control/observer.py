@@ -17,8 +17,11 @@ ExPassiveObs): notch zeta_n = 1, lambda = 0.1, cut-off w_c = 1.2 w0 (> w0),
     K1 = [diag(-2 (zeta_n - lambda) w_c / w0); diag(2 w0 (zeta_n - lambda))],  K2 = diag(w_c),
 
 and K3, K4 satisfying the passivity condition 1/T_i << K3_i / K4_i < w_c,i (here
-K3 = 0.1 K4, T = 1000 s, K4 = k4 M with k4 = (w_c / 20)^2, the bandwidth of the velocity
-correction well below the wave band). Integrated with RK4 over each control period, y and tau
+K3 = 0.1 K4, K4 = k4 M with k4 = (w_c / 20)^2, the bandwidth of the velocity correction well
+below the wave band). The bias time constant is T = 10^4 s rather than the often quoted 1000 s:
+in steady state the leak -T^-1 b leaves a measurement residual y~ = b / (T K3), which the wave
+states and the velocity estimate turn into a position error (9 cm here for 0.5 m/s current and
+5 m/s wind with T = 1000 s; 1 cm with 10^4 s). Integrated with RK4 over each control period, y and tau
 held constant.
 """
 
@@ -36,7 +39,7 @@ class PassiveObserver:
     damping in body FRD; peak_period (s) of the sea; eta0 (3,) initial estimate."""
 
     def __init__(self, mass, damping, peak_period: float, eta0, zeta_notch: float = 1.0,
-                 lam: float = 0.1, cutoff_ratio: float = 1.2, bias_time: float = 1000.0) -> None:
+                 lam: float = 0.1, cutoff_ratio: float = 1.2, bias_time: float = 1.0e4) -> None:
         w0 = 2.0 * math.pi / peak_period
         wc = cutoff_ratio * w0
         eye = np.eye(3)
