@@ -173,3 +173,32 @@ def test_measurement_noise_is_seeded(barge):
     b = run(barge, {}, spec, 5.0).history()["eta_measured"]
     np.testing.assert_array_equal(a, b)
     assert a[:, 0].std() > 0.1
+
+
+def test_bias_feedforward_takes_the_load_off_the_integral(barge):
+    """In steady state the environment's load is carried by the integral term, or, with the
+    bias feed-forward tau_ff = -R^T b^, mostly by the feed-forward."""
+    env = {"current": CURRENT, "wind": WIND}
+    for feedforward in (False, True):
+        dp = run(barge, env, {"bias_feedforward": feedforward}, 900.0)
+        tau = dp.history()["tau_delivered"][-1]
+        integral = dp.controller.ki @ dp.controller.integral
+        if feedforward:
+            assert np.all(np.abs(integral) < 0.25 * np.abs(tau))
+        else:
+            np.testing.assert_allclose(integral, tau, rtol=0.15)
+
+
+def test_integral_winds_up_no_further_while_the_thrusters_saturate(barge):
+    """A 4.5 m/s beam current (600 kN on the hull) is more than the thrusters hold (460 kN
+    sideways): the integral stops while the allocation saturates and stays within the
+    thrusters' capacity."""
+    dp = run(barge, {"current": {"speed_m_s": 4.5, "direction_deg": 90.0}}, {}, 200.0)
+    h = dp.history()
+    saturated = h["saturated"]
+    assert saturated.mean() > 0.5
+    integral = h["integral"]
+    assert np.all(np.abs(integral) <= dp.controller.integral_limit + 1e-9)
+    # on every saturated step the integral is what it was
+    held = saturated[1:]
+    np.testing.assert_array_equal(integral[1:][held], integral[:-1][held])

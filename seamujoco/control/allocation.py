@@ -88,21 +88,37 @@ class ThrustAllocator:
             scale = np.array([self.thrusters[i].max_thrust for i in self.owner])
             w = np.linalg.inv(self.w_inv)
 
+            norm = scale.max() ** 2
+            bq = self.b.T @ self.q
+
             def cost(x):
                 fx = x * scale
                 r = self.b @ fx - tau
-                return (r @ self.q @ r + 1e-6 * fx @ w @ fx) / (scale.max() ** 2)
+                value = (r @ self.q @ r + 1e-6 * fx @ w @ fx) / norm
+                grad = (2.0 * bq @ r + 2e-6 * w @ fx) * scale / norm
+                return value, grad
 
             bounds = [(max(-1.0, (fp - s) / c), min(1.0, (fp + s) / c))
                       for fp, s, c in zip(f_prev, steps, scale, strict=True)]
-            x0 = np.clip(f / scale, [b[0] for b in bounds], [b[1] for b in bounds])
+            lo, hi = np.array([b[0] for b in bounds]), np.array([b[1] for b in bounds])
+            x0 = np.clip(f_prev / scale, lo, hi)
             res = optimize.minimize(
-                cost, x0, method="SLSQP", bounds=bounds,
-                constraints=[{"type": "ineq", "fun": lambda x: self._magnitude_margins(x * scale)}],
-                options={"maxiter": 200, "ftol": 1e-12})
+                cost, x0, jac=True, method="SLSQP", bounds=bounds,
+                constraints=[{"type": "ineq", "fun": lambda x: self._magnitude_margins(x * scale),
+                              "jac": lambda x: self._margin_jacobian(x * scale) * scale}],
+                options={"maxiter": 100, "ftol": 1e-10})
             f = res.x * scale
         self.f = f
         return f.copy(), self.b @ f, saturated
+
+    def _margin_jacobian(self, f):
+        jac = np.zeros((len(self.thrusters), self.n))
+        at = 0
+        for i, t in enumerate(self.thrusters):
+            width = 2 if t.kind == "azimuth" else 1
+            jac[i, at:at + width] = -2.0 * f[at:at + width]
+            at += width
+        return jac / max(t.max_thrust for t in self.thrusters) ** 2
 
     def thruster_commands(self, f: np.ndarray) -> list[tuple[float, float]]:
         """(thrust N, angle rad from forward towards starboard) per thruster."""

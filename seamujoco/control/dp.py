@@ -52,6 +52,7 @@ class DPRecord:
     tau_delivered: np.ndarray
     forces: np.ndarray
     saturated: bool
+    integral: np.ndarray
 
 
 @dataclass
@@ -144,4 +145,5 @@ class DPController:
                                      np.asarray(eta_hat).copy(), np.asarray(nu_hat).copy(),
                                      np.asarray(bias).copy(), np.asarray(tau).copy(),
                                      np.asarray(tau if delivered is None else delivered).copy(),
-                                     np.asarray(forces).copy(), bool(saturated)))
+                                     np.asarray(forces).copy(), bool(saturated),
+                                     self.integral.copy()))

@@ -129,6 +129,7 @@ class DPSimulation:
             "tau_delivered": np.array([r.tau_delivered for r in recs]),
             "forces": np.array([r.forces for r in recs]),
             "saturated": np.array([r.saturated for r in recs]),
+            "integral": np.array([r.integral for r in recs]),
         }
 
 
