@@ -5,8 +5,6 @@ returns forces; the thrusters deliver them with their own dynamics."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from seamujoco.control.allocation import ThrustAllocator, Thruster
@@ -132,6 +130,3 @@ class DPSimulation:
             "integral": np.array([r.integral for r in recs]),
         }
 
-
-def heading_error(a: float, b: float) -> float:
-    return (a - b + math.pi) % (2 * math.pi) - math.pi

@@ -9,8 +9,6 @@ they act at the thruster's position (x forward, y to port, z up in the vessel fr
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from seamujoco.control.allocation import ThrustAllocator
@@ -51,6 +49,3 @@ def direct_body_load(tau_frd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The paper's set-up: tau = [X, Y, N] (body FRD) applied at O as force and moment."""
     return np.array([tau_frd[0], -tau_frd[1], 0.0]), np.array([0.0, 0.0, -tau_frd[2]])
 
-
-def heading_of(rotation: np.ndarray) -> float:
-    return math.atan2(rotation[1, 0], rotation[0, 0])
