@@ -17,7 +17,6 @@ PARAMS = ("buoyancy", "cob_x", "cob_y", "cob_z", "b44", "b44q", "length",
           "wind_cx", "wind_cy", "wind_cn",
           "current_x", "current_y", "rho_water", "current_frontal", "current_lateral",
           "current_cx", "current_cy", "current_cn")
-P = {name: i for i, name in enumerate(PARAMS)}
 
 
 @njit(cache=True)

@@ -38,19 +38,21 @@ class VesselSimulation:
         self._gain = dt / SLOW_TIME_CONSTANT
         mujoco.mj_forward(self.model, self.data)
 
-    # ---- state ---------------------------------------------------------------------------
+    # ---- state (from qpos / qvel: after mj_step2 the derived xpos, xmat are a step old) ----
     def rotation(self) -> np.ndarray:
-        return self.data.xmat[self.handles.body].reshape(3, 3).copy()
+        """Body-to-world rotation (3, 3) now."""
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, self.data.qpos[self.handles.qpos + 3:self.handles.qpos + 7])
+        return rot.reshape(3, 3)
 
     def position(self) -> np.ndarray:
-        return self.data.xpos[self.handles.body].copy()
+        """World position of O now."""
+        return self.data.qpos[self.handles.qpos:self.handles.qpos + 3].copy()
 
     def velocity_world(self) -> np.ndarray:
         """Velocity of O and angular velocity, world axes (6,)."""
-        d, h = self.data, self.handles
-        rot = d.xmat[h.body].reshape(3, 3)
-        v = d.qvel[h.dof:h.dof + 6]
-        return np.concatenate([v[:3], rot @ v[3:]])
+        v = self.data.qvel[self.handles.dof:self.handles.dof + 6]
+        return np.concatenate([v[:3], self.rotation() @ v[3:]])
 
     def motions(self) -> np.ndarray:
         """(x, y, z, roll, pitch, yaw) of O: world position (m) and Euler angles (rad)."""
