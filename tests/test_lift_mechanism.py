@@ -1,0 +1,98 @@
+"""The lifting mechanism on a fixed crane base (issue 4, in progress): static tension and the
+pendulum period in air."""
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from seamujoco.model import lift
+
+P = lift.LiftParameters()
+
+
+def build(params=P):
+    spec = mujoco.MjSpec()
+    spec.compiler.degree = False
+    spec.option.timestep = 0.005
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    lift.add_lift(spec, spec.worldbody.add_body(name="base"), params)
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    handles = lift.resolve(model, params)
+    lift.place_payload(model, data, params)
+    return model, data, handles
+
+
+def test_static_tension_at_the_tip_is_the_weight_in_air():
+    model, data, h = build()
+    for _ in range(2000):
+        lift.apply_axial_damping(model, data, h, P, 0.0)
+        mujoco.mj_step(model, data)
+    weight = (P.payload_mass + P.hook_mass + P.wire_mass_per_length * P.wire_length) * 9.81
+    assert lift.wire_tension(model, data, h, P) == pytest.approx(weight, rel=0.005)
+    # the four slings carry the payload: their vertical components sum to its weight
+    a, b, _ = P.payload_size
+    cos = math.sqrt(P.sling_length**2 - (a / 2) ** 2 - (b / 2) ** 2) / P.sling_length
+    slings = data.sensordata[list(h.sling_sensors)]
+    assert slings.sum() * cos == pytest.approx(P.payload_mass * 9.81, rel=0.005)
+
+
+def test_pendulum_period_in_air():
+    """2 pi sqrt(L / g) with L from the crane tip to the payload's centre of mass (2 %)."""
+    model, data, h = build()
+    for _ in range(1000):
+        mujoco.mj_step(model, data)
+    q = model.jnt_qposadr[model.body_jntadr[h.payload]]
+    data.qvel[h.payload_dof] = 0.3
+    x, t = [], []
+    for _ in range(12000):
+        mujoco.mj_step(model, data)
+        x.append(data.qpos[q])
+        t.append(data.time)
+    x = np.array(x) - np.mean(x)
+    t = np.array(t)
+    up = np.flatnonzero((x[:-1] < 0) & (x[1:] >= 0))
+    length = data.site_xpos[h.tip_site][2] - data.xipos[h.payload][2]
+    assert np.diff(t[up]).mean() == pytest.approx(2 * math.pi * math.sqrt(length / 9.81),
+                                                  rel=0.02)
+
+
+def _pay_out(seconds=10.0, speed=0.05, ramp=2.0):
+    """Pay out at ``speed`` m/s, the winch reaching its speed in ``ramp`` s."""
+    model, data, h = build()
+    for _ in range(1000):
+        lift.apply_axial_damping(model, data, h, P, 0.0)
+        mujoco.mj_step(model, data)
+    mujoco.mj_forward(model, data)
+    hook_start = data.xpos[h.hook][2]
+    dt = model.opt.timestep
+    length, tensions = P.wire_length, []
+    for k in range(round(seconds / dt)):
+        v = speed * min(1.0, k * dt / ramp)
+        length += v * dt
+        lift.set_wire_length(model, data, h, P, length)
+        lift.apply_axial_damping(model, data, h, P, v)
+        mujoco.mj_step(model, data)
+        tensions.append(lift.wire_tension(model, data, h, P, v))
+    mujoco.mj_forward(model, data)
+    return model, data, h, np.array(tensions), hook_start, length
+
+
+def test_winch_changes_the_length_without_a_tension_jump():
+    model, data, h, tensions, hook_start, _length = _pay_out()
+    assert np.abs(np.diff(tensions)).max() < 0.002 * tensions.mean()
+    paid = 0.05 * (10.0 - 1.0)
+    assert lift.wire_length(model, h, P) == pytest.approx(P.wire_length + paid, rel=1e-3)
+    # the hook went down with the paid-out wire
+    assert hook_start - data.xpos[h.hook][2] == pytest.approx(paid, abs=0.01)
+
+
+@pytest.mark.xfail(strict=True, reason="open: while paying out at 0.05 m/s the tip tension "
+                   "reads 1.9 % above the hanging weight, also when paying out by the spring's "
+                   "rest length alone; to be found before the lowering runs build on it")
+def test_tension_while_paying_out_is_the_hanging_weight():
+    _model, _data, _h, tensions, _, length = _pay_out()
+    weight = (P.payload_mass + P.hook_mass + P.wire_mass_per_length * length) * 9.81
+    assert tensions[-400:].mean() == pytest.approx(weight, rel=0.005)
