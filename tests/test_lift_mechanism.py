@@ -31,7 +31,7 @@ def test_static_tension_at_the_tip_is_the_weight_in_air():
         lift.apply_axial_damping(model, data, h, P, 0.0)
         mujoco.mj_step(model, data)
     weight = (P.payload_mass + P.hook_mass + P.wire_mass_per_length * P.wire_length) * 9.81
-    assert lift.wire_tension(model, data, h, P) == pytest.approx(weight, rel=0.005)
+    assert lift.wire_tension(data, h) == pytest.approx(weight, rel=0.005)
     # the four slings carry the payload: their vertical components sum to its weight
     a, b, _ = P.payload_size
     cos = math.sqrt(P.sling_length**2 - (a / 2) ** 2 - (b / 2) ** 2) / P.sling_length
@@ -75,7 +75,7 @@ def _pay_out(seconds=10.0, speed=0.05, ramp=2.0):
         lift.set_wire_length(model, data, h, P, length)
         lift.apply_axial_damping(model, data, h, P, v)
         mujoco.mj_step(model, data)
-        tensions.append(lift.wire_tension(model, data, h, P, v))
+        tensions.append(lift.wire_tension(data, h))
     mujoco.mj_forward(model, data)
     return model, data, h, np.array(tensions), hook_start, length
 
@@ -89,9 +89,6 @@ def test_winch_changes_the_length_without_a_tension_jump():
     assert hook_start - data.xpos[h.hook][2] == pytest.approx(paid, abs=0.01)
 
 
-@pytest.mark.xfail(strict=True, reason="open: while paying out at 0.05 m/s the tip tension "
-                   "reads 1.9 % above the hanging weight, also when paying out by the spring's "
-                   "rest length alone; to be found before the lowering runs build on it")
 def test_tension_while_paying_out_is_the_hanging_weight():
     _model, _data, _h, tensions, _, length = _pay_out()
     weight = (P.payload_mass + P.hook_mass + P.wire_mass_per_length * length) * 9.81

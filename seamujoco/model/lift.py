@@ -209,10 +209,10 @@ def apply_axial_damping(model, data, handles, p, payout_speed: float) -> None:
         data, handles, payout_speed)
 
 
-def wire_tension(model: mujoco.MjModel, data: mujoco.MjData, handles: LiftHandles,
-                 p: LiftParameters, payout_speed: float = 0.0) -> float:
-    """Tension (N) at the crane tip: the wire's axial spring and damper."""
-    adr = model.jnt_qposadr[handles.wire_slide]
-    stretch = data.qpos[adr] - model.qpos_spring[adr]
-    return float(model.jnt_stiffness[handles.wire_slide] * stretch
-                 + axial_damping(model, handles, p) * stretch_rate(data, handles, payout_speed))
+def wire_tension(data: mujoco.MjData, handles: LiftHandles) -> float:
+    """Tension (N) at the crane tip: the force the wire's axial spring and damper exerted in
+    the last step (read from the joint's passive and applied forces, so that it is the force
+    the dynamics saw: with an explicit spring, a reading from the positions after the step is
+    one step ahead, off by k v dt while the winch runs)."""
+    dof = handles.wire_slide_dof
+    return float(-(data.qfrc_passive[dof] + data.qfrc_applied[dof]))
