@@ -62,7 +62,7 @@ def test_pendulum_period_in_air():
 def _pay_out(seconds=10.0, speed=0.05, ramp=2.0):
     """Pay out at ``speed`` m/s, the winch reaching its speed in ``ramp`` s."""
     model, data, h = build()
-    for _ in range(1000):
+    for _ in range(4000):  # let the bounce of the release die out (2 % damping)
         lift.apply_axial_damping(model, data, h, P, 0.0)
         mujoco.mj_step(model, data)
     mujoco.mj_forward(model, data)
@@ -93,3 +93,25 @@ def test_tension_while_paying_out_is_the_hanging_weight():
     _model, _data, _h, tensions, _, length = _pay_out()
     weight = (P.payload_mass + P.hook_mass + P.wire_mass_per_length * length) * 9.81
     assert tensions[-400:].mean() == pytest.approx(weight, rel=0.005)
+
+
+def test_axial_bounce_period_in_air():
+    """2 pi sqrt(M / k), k = EA / L, M = payload + hook + a third of the wire (5 %)."""
+    model, data, h = build()
+    for _ in range(1000):
+        lift.apply_axial_damping(model, data, h, P, 0.0)
+        mujoco.mj_step(model, data)
+    q = model.jnt_qposadr[model.body_jntadr[h.payload]]
+    data.qvel[h.payload_dof + 2] += 0.05
+    z, t = [], []
+    for _ in range(400):
+        lift.apply_axial_damping(model, data, h, P, 0.0)
+        mujoco.mj_step(model, data)
+        z.append(data.qpos[q + 2])
+        t.append(data.time)
+    z = np.array(z) - np.mean(z)
+    t = np.array(t)
+    up = np.flatnonzero((z[:-1] < 0) & (z[1:] >= 0))
+    k = P.wire_ea / P.wire_length
+    mass = P.payload_mass + P.hook_mass + P.wire_mass_per_length * P.wire_length / 3
+    assert np.diff(t[up]).mean() == pytest.approx(2 * math.pi * math.sqrt(mass / k), rel=0.05)

@@ -75,7 +75,9 @@ def add_lift(spec: mujoco.MjSpec, parent, p: LiftParameters) -> None:
     for name, joint in (("slew", "slew"), ("luff", "luff")):
         act = spec.add_actuator(name=f"{name}_servo", target=joint,
                                 trntype=mujoco.mjtTrn.mjTRN_JOINT)
-        act.set_to_position(kp=1e8, kv=2e7)
+        # stiff servos: with kp = 1e8 N m/rad the luff servo alone gave the 5 m boom tip a
+        # vertical stiffness kp / l^2 = 4e6 N/m, as soft as the wire, and lengthened the bounce
+        act.set_to_position(kp=1e10, kv=2e9)
 
     # the wire hangs from the tip: world-vertical at rest whatever the boom angle
     seg = p.wire_length / p.segments
