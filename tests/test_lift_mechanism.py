@@ -115,3 +115,43 @@ def test_axial_bounce_period_in_air():
     k = P.wire_ea / P.wire_length
     mass = P.payload_mass + P.hook_mass + P.wire_mass_per_length * P.wire_length / 3
     assert np.diff(t[up]).mean() == pytest.approx(2 * math.pi * math.sqrt(mass / k), rel=0.05)
+
+
+def test_slings_go_slack_and_snap():
+    """Thrown upwards, the payload slackens its slings; when they tighten again the snap load
+    exceeds the static sling tension."""
+    model, data, h = build()
+    for _ in range(2000):
+        lift.apply_axial_damping(model, data, h, P, 0.0)
+        mujoco.mj_step(model, data)
+    static = data.sensordata[list(h.sling_sensors)].sum()
+    data.qvel[h.payload_dof + 2] = 1.0  # thrown up at 1 m/s
+    tension = []
+    for _ in range(600):
+        lift.apply_axial_damping(model, data, h, P, 0.0)
+        mujoco.mj_step(model, data)
+        tension.append(data.sensordata[list(h.sling_sensors)].sum())
+    tension = np.array(tension)
+    slack = np.flatnonzero(tension == 0.0)
+    assert len(slack) > 10  # slack for a while
+    after = tension[slack[-1]:]
+    assert after.max() > 1.5 * static  # the snap
+
+
+def test_undamped_swing_does_not_gain_energy():
+    params = lift.LiftParameters(wire_damping_ratio=0.0)
+    model, data, h = build(params)
+    for _ in range(200):
+        mujoco.mj_step(model, data)
+    data.qvel[h.payload_dof] = 0.5
+    mujoco.mj_forward(model, data)
+
+    def energy():
+        mujoco.mj_energyPos(model, data)
+        mujoco.mj_energyVel(model, data)
+        return data.energy.sum()
+
+    start = energy()
+    for _ in range(round(600.0 / model.opt.timestep)):
+        mujoco.mj_step(model, data)
+    assert energy() <= start + 1e-6 * abs(start)
