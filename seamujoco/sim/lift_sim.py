@@ -1,0 +1,161 @@
+"""The lifting system on a fixed crane base, with the payload and wire loads from the shared
+Environment (issue 4, in progress: the vessel joins it in the full model).
+
+Per step: mj_step1 -> payload loads (buoyancy against the local surface plane, drag, wave
+inertia, slamming; added mass into the mass matrix) and wire loads (buoyancy of the submerged
+links, normal/tangential drag in water, wind drag in air) into xfrc_applied -> the wire's axial
+damper -> mj_step2.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from seamujoco.environment import Environment, SpecLevel
+from seamujoco.hydro import payload as pl
+from seamujoco.model import lift
+from seamujoco.sim.added_mass import AddedMassInjector
+
+
+@dataclass(frozen=True)
+class PayloadCoefficients:
+    """Drag per body axis, added mass, slamming (see seamujoco.hydro.payload); wire drag
+    normal and tangential (Morison, on d and pi d per metre)."""
+
+    drag: tuple = (1.05, 1.05, 1.05)
+    added_mass: float = 0.68
+    slamming: float = 5.0
+    slam_depth_fraction: float = 0.1
+    wire_drag_normal: float = 1.2
+    wire_drag_tangential: float = 0.01
+    wind_drag: float = 1.05
+
+
+class LiftSimulation:
+    """Parameters: env (the shared Environment), params (LiftParameters), coefficients, dt,
+    base (3,) world position of the crane base."""
+
+    def __init__(self, env: Environment, params: lift.LiftParameters | None = None,
+                 coefficients: PayloadCoefficients | None = None, dt: float = 0.005,
+                 base=(0.0, 0.0, 2.0)) -> None:
+        self.env = env
+        self.p = params or lift.LiftParameters()
+        self.c = coefficients or PayloadCoefficients()
+        self.declaration = env.declare("lifting equipment", SpecLevel.WAVES)
+        spec = mujoco.MjSpec()
+        spec.compiler.degree = False
+        spec.option.timestep = dt
+        spec.option.gravity = [0.0, 0.0, -env.constants.g]
+        spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+        lift.add_lift(spec, spec.worldbody.add_body(name="base", pos=list(base)), self.p)
+        self.model = spec.compile()
+        self.data = mujoco.MjData(self.model)
+        self.h = lift.resolve(self.model, self.p)
+        lift.place_payload(self.model, self.data, self.p)
+        self.added_mass = AddedMassInjector(self.model, self.h.payload, np.zeros((6, 6)))
+        self.payout_speed = 0.0
+        size = np.array(self.p.payload_size)
+        self.size = size
+        self.areas = np.array([size[1] * size[2], size[0] * size[2], size[0] * size[1]])
+        self.last = {}
+
+    def _surface(self, x: float, y: float, t: float) -> tuple[float, tuple[float, float]]:
+        """Elevation and slopes of the surface at (x, y): central differences over 0.5 m."""
+        e = 0.25
+        xs = np.array([x, x + e, x - e, x, x])
+        ys = np.array([y, y, y, y + e, y - e])
+        z = self.env.elevation(xs, ys, t)
+        return float(z[0]), ((z[1] - z[2]) / (2 * e), (z[3] - z[4]) / (2 * e))
+
+    def _payload_loads(self, t: float) -> None:
+        m, d, h, env = self.model, self.data, self.h, self.env
+        rho, g = env.constants.rho_water, env.constants.g
+        centre = d.xpos[h.payload].copy()
+        rot = d.xmat[h.payload].reshape(3, 3).copy()
+        zeta0, slope = self._surface(centre[0], centre[1], t)
+        sub = pl.box_submergence(centre, rot, self.size, zeta0, slope)
+        vel = np.zeros(6)
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, h.payload, vel, 0)
+        v_body = vel[3:]
+        force = np.zeros(3)
+        point = sub.centroid
+        buoy = drag = wave = np.zeros(3)
+        slam = 0.0
+        if sub.volume > 0.0:
+            _, u_w, a_w, _ = env.wave_state(point[None], t)
+            u = u_w[0] + env.current_velocity(point[None])[0]
+            buoy = np.array([0.0, 0.0, rho * g * sub.volume])
+            drag = pl.drag_force(rho, np.array(self.c.drag), self.areas, sub.fraction, u - v_body,
+                                 rot)
+            wave = pl.wave_inertia_force(rho, self.c.added_mass, sub.volume, a_w[0])
+            slam = pl.slamming_force(rho, self.c.slamming, self.areas[2], u[2] - v_body[2],
+                                     sub.lowest_depth, self.c.slam_depth_fraction * self.size[2])
+            force = buoy + drag + wave + np.array([0.0, 0.0, slam])
+        else:
+            air = env.wind_velocity(centre[None], t)[0]
+            drag = pl.drag_force(env.constants.rho_air, np.full(3, self.c.wind_drag), self.areas,
+                                 1.0, air - v_body, rot)
+            force = drag
+        com = d.xipos[h.payload]
+        d.xfrc_applied[h.payload, :3] = force
+        d.xfrc_applied[h.payload, 3:] = np.cross(point - com, buoy + wave)
+        a = rho * self.c.added_mass * sub.volume
+        self.added_mass.added_mass[:3, :3] = a * np.eye(3)
+        self.last = {"submerged_volume_m3": sub.volume, "submerged_fraction": sub.fraction,
+                     "buoyancy_N": buoy[2], "drag_N": drag, "wave_force_N": wave,
+                     "slamming_N": slam, "added_mass_kg": a,
+                     "depth_m": zeta0 - centre[2]}
+
+    def _wire_loads(self, t: float) -> None:
+        m, d, h, env = self.model, self.data, self.h, self.env
+        rho, g, d_w = env.constants.rho_water, env.constants.g, self.p.wire_diameter
+        seg = lift.wire_length(m, h, self.p) / self.p.segments
+        vel = np.zeros(6)
+        for body in h.wire_bodies:
+            c = d.xipos[body]
+            axis = d.xmat[body].reshape(3, 3)[:, 2]
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, body, vel, 0)
+            zeta = float(env.elevation(c[0], c[1], t))
+            if c[2] < zeta:
+                _, u_w, _, _ = env.wave_state(c[None], t)
+                u = u_w[0] + env.current_velocity(c[None])[0] - vel[3:]
+                f = np.array([0.0, 0.0, rho * g * math.pi * d_w**2 / 4 * seg])
+                density, cn, ct = rho, self.c.wire_drag_normal, self.c.wire_drag_tangential
+            else:
+                u = env.wind_velocity(c[None], t)[0] - vel[3:]
+                f = np.zeros(3)
+                density, cn, ct = env.constants.rho_air, self.c.wind_drag, 0.0
+            ut = (u @ axis) * axis
+            un = u - ut
+            f = f + 0.5 * density * seg * (cn * d_w * np.linalg.norm(un) * un
+                                           + ct * math.pi * d_w * np.linalg.norm(ut) * ut)
+            d.xfrc_applied[body, :3] = f
+
+    def step(self) -> None:
+        m, d = self.model, self.data
+        if self.payout_speed != 0.0:
+            length = lift.wire_length(m, self.h, self.p) + self.payout_speed * m.opt.timestep
+            lift.set_wire_length(m, d, self.h, self.p, length)
+        mujoco.mj_step1(m, d)
+        t = d.time
+        self._payload_loads(t)
+        self._wire_loads(t)
+        self.added_mass.apply(m, d, 0.0)
+        lift.apply_axial_damping(m, d, self.h, self.p, self.payout_speed)
+        mujoco.mj_step2(m, d)
+
+    def run(self, duration: float, record=None) -> None:
+        for _ in range(round(duration / self.model.opt.timestep)):
+            self.step()
+            if record is not None:
+                record(self)
+
+    def wire_tension(self) -> float:
+        return lift.wire_tension(self.data, self.h)
+
+    def sling_tensions(self) -> np.ndarray:
+        return self.data.sensordata[list(self.h.sling_sensors)].copy()
