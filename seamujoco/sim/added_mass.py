@@ -54,11 +54,16 @@ class AddedMassInjector:
         self.cols = np.array(cols)
         self.index = np.array(index)
 
-    def apply(self, model: mujoco.MjModel, data: mujoco.MjData, heading: float) -> None:
-        """After ``mj_step1``: add the added mass, given in the axes Rz(heading), to data.M
-        and re-factorise it (the simulation does the same inside its compiled step)."""
+    def add(self, model: mujoco.MjModel, data: mujoco.MjData, heading: float) -> None:
+        """After ``mj_step1``: add the added mass, given in the axes Rz(heading), to data.M;
+        the caller re-factorises M once all additions are made."""
         j = np.zeros((6, 6))
         seakeeping_jacobian(math.cos(heading), math.sin(heading),
                             data.xmat[self.body_id].reshape(3, 3), j)
         add_added_mass(data.M, self.index, self.rows, self.cols, self.added_mass, j)
+
+    def apply(self, model: mujoco.MjModel, data: mujoco.MjData, heading: float) -> None:
+        """``add`` and re-factorise M (the vessel simulation does this inside its compiled
+        step)."""
+        self.add(model, data, heading)
         mujoco.mj_factorM(model, data)

@@ -21,6 +21,13 @@ from seamujoco.model import lift
 from seamujoco.sim.added_mass import AddedMassInjector
 
 
+def winch(model, data, handles, params, speed: float) -> None:
+    """Pay out (speed > 0) or haul in the wire at ``speed`` m/s for one step."""
+    if speed != 0.0:
+        length = lift.wire_length(model, handles, params) + speed * model.opt.timestep
+        lift.set_wire_length(model, data, handles, params, length)
+
+
 @dataclass(frozen=True)
 class PayloadCoefficients:
     """Drag per body axis, added mass, slamming (see seamujoco.hydro.payload); wire drag
@@ -35,33 +42,30 @@ class PayloadCoefficients:
     wind_drag: float = 1.05
 
 
-class LiftSimulation:
-    """Parameters: env (the shared Environment), params (LiftParameters), coefficients, dt,
-    base (3,) world position of the crane base."""
+class LiftLoads:
+    """The payload's and the wire's loads on a compiled model holding the lift (fixed base or
+    on the vessel). ``apply(t)`` between mj_step1 and mj_step2 writes xfrc_applied and adds
+    the payload's added mass into the mass matrix (the caller re-factorises it)."""
 
-    def __init__(self, env: Environment, params: lift.LiftParameters | None = None,
-                 coefficients: PayloadCoefficients | None = None, dt: float = 0.005,
-                 base=(0.0, 0.0, 2.0)) -> None:
-        self.env = env
-        self.p = params or lift.LiftParameters()
+    name = "lifting equipment"
+    level = SpecLevel.WAVES
+
+    def __init__(self, model, data, env: Environment, params: lift.LiftParameters,
+                 coefficients: PayloadCoefficients | None = None) -> None:
+        self.model, self.data, self.env, self.p = model, data, env, params
         self.c = coefficients or PayloadCoefficients()
-        self.declaration = env.declare("lifting equipment", SpecLevel.WAVES)
-        spec = mujoco.MjSpec()
-        spec.compiler.degree = False
-        spec.option.timestep = dt
-        spec.option.gravity = [0.0, 0.0, -env.constants.g]
-        spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-        lift.add_lift(spec, spec.worldbody.add_body(name="base", pos=list(base)), self.p)
-        self.model = spec.compile()
-        self.data = mujoco.MjData(self.model)
-        self.h = lift.resolve(self.model, self.p)
-        lift.place_payload(self.model, self.data, self.p)
-        self.added_mass = AddedMassInjector(self.model, self.h.payload, np.zeros((6, 6)))
-        self.payout_speed = 0.0
-        size = np.array(self.p.payload_size)
+        self.declaration = env.declare(self.name, self.level)
+        self.h = lift.resolve(model, params)
+        self.added_mass = AddedMassInjector(model, self.h.payload, np.zeros((6, 6)))
+        size = np.array(params.payload_size)
         self.size = size
         self.areas = np.array([size[1] * size[2], size[0] * size[2], size[0] * size[1]])
         self.last = {}
+
+    def apply(self, t: float) -> None:
+        self._payload_loads(t)
+        self._wire_loads(t)
+        self.added_mass.add(self.model, self.data, 0.0)
 
     def _surface(self, x: float, y: float, t: float) -> tuple[float, tuple[float, float]]:
         """Elevation and slopes of the surface at (x, y): central differences over 0.5 m."""
@@ -135,16 +139,40 @@ class LiftSimulation:
                                            + ct * math.pi * d_w * np.linalg.norm(ut) * ut)
             d.xfrc_applied[body, :3] = f
 
+
+
+class LiftSimulation:
+    """The lift on a fixed crane base. Parameters: env (the shared Environment), params
+    (LiftParameters), coefficients, dt, base (3,) world position of the crane base."""
+
+    def __init__(self, env: Environment, params: lift.LiftParameters | None = None,
+                 coefficients: PayloadCoefficients | None = None, dt: float = 0.005,
+                 base=(0.0, 0.0, 2.0)) -> None:
+        self.env = env
+        self.p = params or lift.LiftParameters()
+        spec = mujoco.MjSpec()
+        spec.compiler.degree = False
+        spec.option.timestep = dt
+        spec.option.gravity = [0.0, 0.0, -env.constants.g]
+        spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+        lift.add_lift(spec, spec.worldbody.add_body(name="base", pos=list(base)), self.p)
+        self.model = spec.compile()
+        self.data = mujoco.MjData(self.model)
+        lift.place_payload(self.model, self.data, self.p)
+        self.loads = LiftLoads(self.model, self.data, env, self.p, coefficients)
+        self.h = self.loads.h
+        self.payout_speed = 0.0
+
+    @property
+    def last(self) -> dict:
+        return self.loads.last
+
     def step(self) -> None:
         m, d = self.model, self.data
-        if self.payout_speed != 0.0:
-            length = lift.wire_length(m, self.h, self.p) + self.payout_speed * m.opt.timestep
-            lift.set_wire_length(m, d, self.h, self.p, length)
+        winch(m, d, self.h, self.p, self.payout_speed)
         mujoco.mj_step1(m, d)
-        t = d.time
-        self._payload_loads(t)
-        self._wire_loads(t)
-        self.added_mass.apply(m, d, 0.0)
+        self.loads.apply(d.time)
+        mujoco.mj_factorM(m, d)
         lift.apply_axial_damping(m, d, self.h, self.p, self.payout_speed)
         mujoco.mj_step2(m, d)
 

@@ -9,27 +9,42 @@ import numpy as np
 from seamujoco.environment import Environment
 from seamujoco.hydro._hull_kernel import vessel_step_kernel
 from seamujoco.hydro.hull_loads import SLOW_TIME_CONSTANT, HullLoads, rotation_to_roll_pitch_yaw
+from seamujoco.model import lift
 from seamujoco.model.vessel import VesselHandles, vessel_spec
 from seamujoco.sim.added_mass import AddedMassInjector
+from seamujoco.sim.lift_sim import LiftLoads, winch
 
 
 class VesselSimulation:
-    """The vessel alone on the shared sea (the full lift model builds on the same parts).
+    """The vessel on the shared sea, alone or carrying the lifting system.
 
     Parameters
     ----------
     vessel : VesselData with database
     env : the shared Environment
     dt : physics time step, s
+    lift_params : seamujoco.model.lift.LiftParameters, to put the crane, wire, slings and
+        payload on the vessel (its crane_base in the vessel frame). The vessel's mass stays
+        the total displacement: the hull body carries the mass not in the lift, with its
+        centre of gravity placed so that the whole keeps the vessel's centre of gravity.
     """
 
     def __init__(self, vessel, env: Environment, dt: float = 0.01,
-                 integrator: str = "implicitfast") -> None:
+                 integrator: str = "implicitfast", lift_params=None) -> None:
         self.vessel = vessel
         self.env = env
-        self.model = vessel_spec(vessel, dt, env.constants.g, integrator).compile()
+        spec = vessel_spec(vessel, dt, env.constants.g, integrator)
+        if lift_params is not None:
+            lift.add_lift(spec, spec.body("vessel"), lift_params)
+        self.model = spec.compile()
         self.data = mujoco.MjData(self.model)
         self.handles = VesselHandles.resolve(self.model, list(vessel.spec.named_points))
+        self.lift = None
+        self.payout_speed = 0.0
+        if lift_params is not None:
+            self._balance_masses(lift_params)
+            lift.place_payload(self.model, self.data, lift_params)
+            self.lift = LiftLoads(self.model, self.data, env, lift_params)
         self.added_mass = AddedMassInjector(self.model, self.handles.body,
                                             vessel.database.added_mass_inf)
         self.loads = HullLoads(vessel, env, dt)
@@ -37,6 +52,23 @@ class VesselSimulation:
         self._qfrc = np.zeros(6)
         self._gain = dt / SLOW_TIME_CONSTANT
         mujoco.mj_forward(self.model, self.data)
+
+    def _balance_masses(self, params) -> None:
+        """Hull body mass = vessel mass - lift mass; its centre of gravity such that the whole
+        (lift in its initial pose, payload hanging) has the vessel's centre of gravity."""
+        m, d, h = self.model, self.data, self.handles
+        lift.place_payload(m, d, params)
+        others = [b for b in range(1, m.nbody) if b != h.body]
+        masses = m.body_mass[others]
+        rot = d.xmat[h.body].reshape(3, 3)
+        local = (d.xipos[others] - d.xpos[h.body]) @ rot  # centres in the vessel frame
+        hull_mass = self.vessel.mass - masses.sum()
+        if hull_mass <= 0:
+            raise ValueError("the lifting system weighs more than the vessel's displacement")
+        cog = (self.vessel.mass * self.vessel.centre_of_gravity - masses @ local) / hull_mass
+        m.body_mass[h.body] = hull_mass
+        m.body_ipos[h.body] = cog
+        mujoco.mj_setConst(m, d)
 
     # ---- state (from qpos / qvel: after mj_step2 the derived xpos, xmat are a step old) ----
     def rotation(self) -> np.ndarray:
@@ -100,6 +132,8 @@ class VesselSimulation:
         """mj_step1; seakeeping frame, added mass into M and hull loads in one compiled call
         (seamujoco.hydro._hull_kernel.vessel_step_kernel); mj_factorM; mj_step2."""
         m, d, h = self.model, self.data, self.handles
+        if self.lift is not None:
+            winch(m, d, self.lift.h, self.lift.p, self.payout_speed)
         mujoco.mj_step1(m, d)
         am = self.added_mass
         vessel_step_kernel(
@@ -107,7 +141,11 @@ class VesselSimulation:
             am.index, am.rows, am.cols, am.added_mass, self.loads.slow,
             *self.loads.kernel_arguments(), self.external, self._qfrc)
         d.qfrc_applied[h.dof:h.dof + 6] = self._qfrc
+        if self.lift is not None:
+            self.lift.apply(d.time)
         mujoco.mj_factorM(m, d)
+        if self.lift is not None:
+            lift.apply_axial_damping(m, d, self.lift.h, self.lift.p, self.payout_speed)
         mujoco.mj_step2(m, d)
 
     def run(self, duration: float, record=None) -> None:

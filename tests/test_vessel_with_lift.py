@@ -1,0 +1,37 @@
+"""The lifting system on the vessel (issue 4, in progress): the crane's reactions act on the
+hull. In calm water, the submerged payload's buoyancy lifts and heels the barge as its
+hydrostatic stiffness predicts."""
+
+import math
+
+import numpy as np
+import pytest
+
+from seamujoco import Environment
+from seamujoco.hydro.vessel import vessel_data
+from seamujoco.model import lift
+from seamujoco.scenario import Scenario
+from seamujoco.sim.vessel_sim import VesselSimulation
+
+RHO, G = 1025.0, 9.81
+
+
+def test_submerged_payload_relieves_the_hull_as_the_hydrostatics_predict():
+    vessel = vessel_data(Scenario().vessel)
+    params = lift.LiftParameters()
+    sim = VesselSimulation(vessel, Environment.realise({}), 0.005, lift_params=params)
+    sim.run(30.0)
+    # the payload hangs 8 m deep: its buoyancy and the wet wire's unload the crane tip
+    relief = (params.payload_mass + params.hook_mass
+              + params.wire_mass_per_length * params.wire_length) * G - lift.wire_tension(
+        sim.data, sim.lift.h)
+    assert relief == pytest.approx(RHO * G * 1.0, rel=0.01)
+    # an upward force at the tip (x 10.5 m, y -4.5 m): heave, roll and pitch from C
+    tip = np.array(params.crane_base[:2]) + np.array([params.boom_length, 0.0])
+    load = np.array([relief, tip[1] * relief, -tip[0] * relief])
+    c = vessel.hydrostatics.stiffness[np.ix_([2, 3, 4], [2, 3, 4])]
+    expected = np.linalg.solve(c, load)
+    x, y, z, roll, pitch, yaw = sim.motions()
+    np.testing.assert_allclose([z, roll, pitch], expected, rtol=0.05,
+                               atol=0.02 * np.abs(expected).max())
+    assert abs(x) < 0.01 and abs(y) < 0.01 and abs(math.degrees(yaw)) < 0.01
