@@ -4,6 +4,7 @@ drag in a steady current."""
 
 import math
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -58,8 +59,6 @@ def test_buoyancy_follows_the_submerged_depth_while_lowering():
 def test_drag_in_a_steady_current_on_the_submerged_payload():
     """Steady current on the submerged payload: drag = 1/2 rho C_d A U^2 (2 %) once it hangs
     still in the stream (its own velocity is small; the relative velocity is used)."""
-    import mujoco
-
     sim = LiftSimulation(Environment.realise({"current": {"speed_m_s": 0.5}}), P,
                          base=base_for(-5.0))
     sim.run(60.0)
