@@ -115,31 +115,33 @@ class LiftLoads:
                      "depth_m": zeta0 - centre[2]}
 
     def _wire_loads(self, t: float) -> None:
+        """Buoyancy of the submerged links and Morison drag (normal on d, tangential on pi d),
+        in water with current + waves, in air with the wind; all links in one pass."""
         m, d, h, env = self.model, self.data, self.h, self.env
         rho, g, d_w = env.constants.rho_water, env.constants.g, self.p.wire_diameter
         seg = lift.wire_length(m, h, self.p) / self.p.segments
-        vel = np.zeros(6)
-        for body in h.wire_bodies:
-            c = d.xipos[body]
-            axis = d.xmat[body].reshape(3, 3)[:, 2]
-            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, body, vel, 0)
-            zeta = float(env.elevation(c[0], c[1], t))
-            if c[2] < zeta:
-                _, u_w, _, _ = env.wave_state(c[None], t)
-                u = u_w[0] + env.current_velocity(c[None])[0] - vel[3:]
-                f = np.array([0.0, 0.0, rho * g * math.pi * d_w**2 / 4 * seg])
-                density, cn, ct = rho, self.c.wire_drag_normal, self.c.wire_drag_tangential
-            else:
-                u = env.wind_velocity(c[None], t)[0] - vel[3:]
-                f = np.zeros(3)
-                density, cn, ct = env.constants.rho_air, self.c.wind_drag, 0.0
-            ut = (u @ axis) * axis
-            un = u - ut
-            f = f + 0.5 * density * seg * (cn * d_w * np.linalg.norm(un) * un
-                                           + ct * math.pi * d_w * np.linalg.norm(ut) * ut)
-            d.xfrc_applied[body, :3] = f
-
-
+        bodies = list(h.wire_bodies)
+        centres = d.xipos[bodies]
+        axes = d.xmat[bodies][:, [2, 5, 8]]  # each link's z axis in world
+        vel = np.empty((len(bodies), 3))
+        v6 = np.zeros(6)
+        for i, body in enumerate(bodies):
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, body, v6, 0)
+            vel[i] = v6[3:]
+        zeta, u_wave, _, _ = env.wave_state(centres, t)
+        wet = centres[:, 2] < zeta
+        fluid = np.where(wet[:, None], u_wave + env.current_velocity(centres),
+                         env.wind_velocity(centres, t))
+        u = fluid - vel
+        ut = np.sum(u * axes, axis=1)[:, None] * axes
+        un = u - ut
+        density = np.where(wet, rho, env.constants.rho_air)[:, None]
+        cn = np.where(wet, self.c.wire_drag_normal, self.c.wind_drag)[:, None]
+        ct = np.where(wet, self.c.wire_drag_tangential, 0.0)[:, None]
+        force = 0.5 * density * seg * (cn * d_w * np.linalg.norm(un, axis=1)[:, None] * un
+                                       + ct * math.pi * d_w * np.linalg.norm(ut, axis=1)[:, None] * ut)
+        force[:, 2] += np.where(wet, rho * g * math.pi * d_w**2 / 4 * seg, 0.0)
+        d.xfrc_applied[bodies, :3] = force
 
 class LiftSimulation:
     """The lift on a fixed crane base. Parameters: env (the shared Environment), params
