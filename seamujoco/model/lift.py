@@ -27,13 +27,13 @@ import numpy as np
 
 @dataclass(frozen=True)
 class LiftParameters:
-    """SI units. crane_base (3,) in the vessel frame."""
+    """SI units. crane_base (3,) in the vessel frame. The crane starts slewed to 0 (boom along
+    the vessel's x) and luffed to 0 (boom horizontal); its servos hold the angles in
+    ``data.ctrl`` (slew, luff), rad."""
 
     crane_base: tuple = (5.5, -4.5, 1.15)
     crane_height: float = 8.0
     boom_length: float = 5.0
-    slew: float = 0.0
-    luff: float = 0.0
     wire_length: float = 15.0
     segments: int = 10
     wire_diameter: float = 0.03
