@@ -155,3 +155,21 @@ def test_undamped_swing_does_not_gain_energy():
     for _ in range(round(600.0 / model.opt.timestep)):
         mujoco.mj_step(model, data)
     assert energy() <= start + 1e-6 * abs(start)
+
+
+def test_crane_servos_slew_and_luff_to_their_commands():
+    """Speed commands: the servo targets move at 1 deg/s to 10 deg of slew and 15 of luff."""
+    model, data, h = build()
+    slew, luff = math.radians(10.0), math.radians(15.0)
+    rate = math.radians(1.0)
+    for _ in range(round(30.0 / model.opt.timestep)):
+        data.ctrl[:] = np.minimum([slew, luff], rate * data.time)
+        lift.apply_axial_damping(model, data, h, P, 0.0)
+        mujoco.mj_step(model, data)
+    joints = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n) for n in ("slew", "luff")]
+    angles = data.qpos[[model.jnt_qposadr[j] for j in joints]]
+    np.testing.assert_allclose(angles, [slew, luff], atol=math.radians(0.1))
+    base = np.array(P.crane_base) + [0.0, 0.0, P.crane_height]
+    reach = P.boom_length * math.cos(luff)
+    tip = base + [reach * math.cos(slew), reach * math.sin(slew), P.boom_length * math.sin(luff)]
+    np.testing.assert_allclose(data.site_xpos[h.tip_site], tip, atol=1e-3)

@@ -29,7 +29,9 @@ import numpy as np
 class LiftParameters:
     """SI units. crane_base (3,) in the vessel frame. The crane starts slewed to 0 (boom along
     the vessel's x) and luffed to 0 (boom horizontal); its servos hold the angles in
-    ``data.ctrl`` (slew, luff), rad."""
+    ``data.ctrl`` (slew, luff), rad. The servos are stiff (see add_lift): command them as a
+    crane driver does, with targets moving at the slewing / luffing speed (a 0.1 rad step of
+    the target makes the step unstable)."""
 
     crane_base: tuple = (5.5, -4.5, 1.15)
     crane_height: float = 8.0
