@@ -169,7 +169,8 @@ def test_crane_servos_slew_and_luff_to_their_commands():
     joints = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n) for n in ("slew", "luff")]
     angles = data.qpos[[model.jnt_qposadr[j] for j in joints]]
     np.testing.assert_allclose(angles, [slew, luff], atol=math.radians(0.1))
-    base = [*np.array(P.crane_base), 0.0, 0.0, P.crane_height]
+    base = np.array(P.crane_base) + np.array([0.0, 0.0, P.crane_height])
     reach = P.boom_length * math.cos(luff)
-    tip = [*base, reach * math.cos(slew), reach * math.sin(slew), P.boom_length * math.sin(luff)]
+    tip = base + np.array([reach * math.cos(slew), reach * math.sin(slew),
+                           P.boom_length * math.sin(luff)])
     np.testing.assert_allclose(data.site_xpos[h.tip_site], tip, atol=1e-3)
