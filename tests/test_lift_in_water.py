@@ -68,3 +68,21 @@ def test_drag_in_a_steady_current_on_the_submerged_payload():
     assert sim.last["drag_N"][0] == pytest.approx(0.5 * RHO * 1.05 * 1.0 * relative**2, rel=0.02)
     # the wire leans downstream: the payload sits downstream of the crane tip
     assert sim.data.xpos[sim.h.payload][0] > sim.data.site_xpos[sim.h.tip_site][0]
+
+
+def test_outputs_per_step_carry_units_and_agree_with_the_model():
+    sim = LiftSimulation(Environment.realise({"sea": {"hs_m": 1.0, "tp_s": 7.0},
+                                              "current": {"speed_m_s": 0.5}}), P,
+                         base=base_for(0.0))
+    sim.run(5.0)
+    out = sim.loads.channels()
+    for key in ("wire_tension_N", "sling_1_tension_N", "sling_4_tension_N", "payload_z_m",
+                "payload_v_x_m_s", "payload_qw", "payload_depth_m", "submerged_fraction",
+                "buoyancy_N", "wave_force_z_N", "drag_force_x_N", "added_mass_force_z_N",
+                "slamming_force_N", "crane_tip_z_m"):
+        assert key in out and math.isfinite(out[key])
+    assert out["wire_tension_N"] == sim.wire_tension()
+    assert out["buoyancy_N"] == pytest.approx(RHO * G * out["submerged_fraction"], rel=1e-9)
+    assert 0.0 < out["submerged_fraction"] < 1.0  # in the splash zone
+    tip = sim.data.site_xpos[sim.h.tip_site]
+    assert out["crane_tip_z_m"] == pytest.approx(tip[2])

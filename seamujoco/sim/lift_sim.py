@@ -67,6 +67,42 @@ class LiftLoads:
         self._wire_loads(t)
         self.added_mass.add(self.model, self.data, 0.0)
 
+    def channels(self) -> dict[str, float]:
+        """The lift's outputs after a step, names with units: tip tension, sling tensions,
+        payload position / velocity / orientation (quaternion), depth of its centre below the
+        surface, submerged fraction, buoyancy, wave, drag, added-mass and slamming forces
+        (the loads of the step just taken), crane tip position."""
+        m, d, h = self.model, self.data, self.h
+        q = m.jnt_qposadr[m.body_jntadr[h.payload]]
+        pos, quat = d.qpos[q:q + 3], d.qpos[q + 3:q + 7]
+        vel = d.qvel[h.payload_dof:h.payload_dof + 3]
+        acc = d.qacc[h.payload_dof:h.payload_dof + 3]
+        last = self.last
+        out = {"wire_tension_N": lift.wire_tension(d, h)}
+        for i, adr in enumerate(h.sling_sensors):
+            out[f"sling_{i + 1}_tension_N"] = float(d.sensordata[adr])
+        for name, values in (("payload", pos), ("payload_v", vel)):
+            unit = "m" if name == "payload" else "m_s"
+            for axis, v in zip("xyz", values, strict=True):
+                out[f"{name}_{axis}_{unit}"] = float(v)
+        for k, v in zip(("qw", "qx", "qy", "qz"), quat, strict=True):
+            out[f"payload_{k}"] = float(v)
+        out["payload_depth_m"] = float(last.get("depth_m", 0.0))
+        out["submerged_fraction"] = float(last.get("submerged_fraction", 0.0))
+        out["buoyancy_N"] = float(last.get("buoyancy_N", 0.0))
+        for name, key in (("wave_force", "wave_force_N"), ("drag_force", "drag_N")):
+            vec = last.get(key, np.zeros(3))
+            for axis, v in zip("xyz", vec, strict=True):
+                out[f"{name}_{axis}_N"] = float(v)
+        added = -last.get("added_mass_kg", 0.0) * acc
+        for axis, v in zip("xyz", added, strict=True):
+            out[f"added_mass_force_{axis}_N"] = float(v)
+        out["slamming_force_N"] = float(last.get("slamming_N", 0.0))
+        mujoco.mj_kinematics(m, d)  # the tip where it is now, not at the step's start
+        for axis, v in zip("xyz", d.site_xpos[h.tip_site], strict=True):
+            out[f"crane_tip_{axis}_m"] = float(v)
+        return out
+
     def _surface(self, x: float, y: float, t: float) -> tuple[float, tuple[float, float]]:
         """Elevation and slopes of the surface at (x, y): central differences over 0.5 m."""
         e = 0.25
