@@ -86,3 +86,17 @@ def test_outputs_per_step_carry_units_and_agree_with_the_model():
     assert 0.0 < out["submerged_fraction"] < 1.0  # in the splash zone
     tip = sim.data.site_xpos[sim.h.tip_site]
     assert out["crane_tip_z_m"] == pytest.approx(tip[2])
+
+
+def test_wind_drag_on_the_payload_in_air():
+    """1/2 rho_air C_d A U^2 on the hanging payload in a steady 15 m/s wind (2 %), and the
+    wind pushes the hanging load downwind."""
+    wind = {"speed_m_s": 15.0, "profile": "uniform", "direction_deg": 90.0}
+    sim = LiftSimulation(Environment.realise({"wind": wind}), P, base=base_for(10.0))
+    sim.run(30.0)
+    v = np.zeros(6)
+    mujoco.mj_objectVelocity(sim.model, sim.data, mujoco.mjtObj.mjOBJ_BODY, sim.h.payload, v, 0)
+    relative = 15.0 - v[4]
+    assert sim.last["drag_N"][1] == pytest.approx(0.5 * 1.225 * 1.05 * 1.0 * relative**2,
+                                                  rel=0.02)
+    assert sim.data.xpos[sim.h.payload][1] > sim.data.site_xpos[sim.h.tip_site][1]
