@@ -77,6 +77,17 @@ def _moments(tri: np.ndarray) -> dict[str, np.ndarray]:
     return {"nz_dS": area_n[:, 2], "area": area, "mean1": mean1, "mean2": mean2}
 
 
+def displaced_volume(tri: np.ndarray) -> tuple[float, np.ndarray]:
+    """Volume (m^3) and centroid (3,) enclosed by the triangles (T, 3, 3) of a surface that is
+    closed by the plane z = 0 (the plane itself left out: it adds nothing to these integrals)."""
+    mo = _moments(tri)
+    nz, m1, m2 = mo["nz_dS"], mo["mean1"], mo["mean2"]
+    volume = float(np.sum(m1(2) * nz))
+    centroid = np.array([np.sum(m2(0, 2) * nz), np.sum(m2(1, 2) * nz),
+                         np.sum(0.5 * m2(2, 2) * nz)]) / volume
+    return volume, centroid
+
+
 @dataclass(frozen=True)
 class Hydrostatics:
     """Hydrostatic properties of a hull at its calm waterline, about the reference point.
@@ -114,10 +125,7 @@ def hydrostatics(mesh: trimesh.Trimesh, mass: float, centre_of_gravity: np.ndarr
     tri = clip_below(np.asarray(mesh.vertices), np.asarray(mesh.faces))
     mo = _moments(tri)
     nz, area, m1, m2 = mo["nz_dS"], mo["area"], mo["mean1"], mo["mean2"]
-    volume = float(np.sum(m1(2) * nz))
-    xb = float(np.sum(m2(0, 2) * nz)) / volume
-    yb = float(np.sum(m2(1, 2) * nz)) / volume
-    zb = float(np.sum(0.5 * m2(2, 2) * nz)) / volume
+    volume, (xb, yb, zb) = displaced_volume(tri)
     awp = -float(np.sum(nz))
     sx = -float(np.sum(m1(0) * nz))
     sy = -float(np.sum(m1(1) * nz))

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from seamujoco.hydro.hydrostatics import clip_below
+from seamujoco.hydro.hydrostatics import clip_below, displaced_volume
 
 _UNIT_BOX_VERTICES = np.array([[x, y, z] for x in (-0.5, 0.5) for y in (-0.5, 0.5)
                                for z in (-0.5, 0.5)])
@@ -79,18 +79,7 @@ def box_submergence(centre: np.ndarray, rotation: np.ndarray, size: np.ndarray, 
         return Submergence(0.0, np.asarray(centre, float).copy(), 0.0, lowest)
     if sheared[:, 2].max() <= 0.0:
         return Submergence(total, np.asarray(centre, float).copy(), 1.0, lowest)
-    tri = clip_below(sheared, _UNIT_BOX_FACES)
-    p1, p2, p3 = tri[:, 0], tri[:, 1], tri[:, 2]
-    nz = 0.5 * np.cross(p2 - p1, p3 - p1)[:, 2]
-    c = (p1 + p2 + p3) / 3.0
-
-    def mean2(i, j):
-        s = p1[:, i] * p1[:, j] + p2[:, i] * p2[:, j] + p3[:, i] * p3[:, j]
-        return (s + (p1[:, i] + p2[:, i] + p3[:, i]) * (p1[:, j] + p2[:, j] + p3[:, j])) / 12.0
-
-    volume = float(np.sum(c[:, 2] * nz))
-    centroid = np.array([np.sum(mean2(0, 2) * nz), np.sum(mean2(1, 2) * nz),
-                         np.sum(0.5 * mean2(2, 2) * nz)]) / volume
+    volume, centroid = displaced_volume(clip_below(sheared, _UNIT_BOX_FACES))
     centroid[2] += zeta0 + sx * (centroid[0] - centre[0]) + sy * (centroid[1] - centre[1])
     return Submergence(volume, centroid, min(volume / total, 1.0), lowest)
 

@@ -43,15 +43,8 @@ def viscous_damping(vessel, roll_damping_linear: float) -> np.ndarray:
 def response(vessel, omega: float, heading: float, roll_damping_linear: float = 0.0) -> np.ndarray:
     """Complex RAO xi (6,) per metre of wave amplitude at omega (rad/s) and relative heading
     (rad): m/m for surge, sway, heave; rad/m for roll, pitch, yaw."""
-    db = vessel.database
-    a = np.array([np.interp(omega, db.omega, db.added_mass[:, i, j]) for i in range(6)
-                  for j in range(6)]).reshape(6, 6)
-    b = np.array([np.interp(omega, db.omega, db.damping[:, i, j]) for i in range(6)
-                  for j in range(6)]).reshape(6, 6)
-    x = db.excitation_coefficients(np.array([omega]), np.array([heading]))[0]
-    lhs = (-omega**2 * (rigid_body_mass(vessel) + a) + 1j * omega
-           * (b + viscous_damping(vessel, roll_damping_linear)) + vessel.hydrostatics.stiffness)
-    return np.linalg.solve(lhs, x)
+    h = transfer_matrix(vessel, np.array([omega]), roll_damping_linear)[0]
+    return h @ vessel.database.excitation_coefficients(np.array([omega]), np.array([heading]))[0]
 
 
 def natural_period(vessel, dof: int, iterations: int = 100) -> float:

@@ -121,10 +121,8 @@ class LiftLoads:
         vel = np.zeros(6)
         mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, h.payload, vel, 0)
         v_body = vel[3:]
-        force = np.zeros(3)
         point = sub.centroid
-        buoy = drag = wave = np.zeros(3)
-        slam = 0.0
+        buoy, wave, slam = np.zeros(3), np.zeros(3), 0.0
         if sub.volume > 0.0:
             _, u_w, a_w, _ = env.wave_state(point[None], t)
             u = u_w[0] + env.current_velocity(point[None])[0]
@@ -134,14 +132,12 @@ class LiftLoads:
             wave = pl.wave_inertia_force(rho, self.c.added_mass, sub.volume, a_w[0])
             slam = pl.slamming_force(rho, self.c.slamming, self.areas[2], u[2] - v_body[2],
                                      sub.lowest_depth, self.c.slam_depth_fraction * self.size[2])
-            force = buoy + drag + wave + np.array([0.0, 0.0, slam])
         else:
             air = env.wind_velocity(centre[None], t)[0]
             drag = pl.drag_force(env.constants.rho_air, np.full(3, self.c.wind_drag), self.areas,
                                  1.0, air - v_body, rot)
-            force = drag
         com = d.xipos[h.payload]
-        d.xfrc_applied[h.payload, :3] = force
+        d.xfrc_applied[h.payload, :3] = buoy + drag + wave + np.array([0.0, 0.0, slam])
         d.xfrc_applied[h.payload, 3:] = np.cross(point - com, buoy + wave)
         a = rho * self.c.added_mass * sub.volume
         self.added_mass.added_mass[:3, :3] = a * np.eye(3)
