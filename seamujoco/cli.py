@@ -197,14 +197,23 @@ def _cmd_run(args: argparse.Namespace) -> int:
     stats = s["statistics"]
     print(f"{result.status}: {s['simulated_s']:.1f} s simulated in {s['cpu_s']:.1f} CPU s "
           f"-> {result.out_dir}")
-    if stats["max_wire_tension_N"] is not None:
+    if stats["max_wire_tension_N"] is not None and result.status != "unstable":
         print(f"  wire tension {stats['min_wire_tension_N'] / 1e3:.1f} to "
               f"{stats['max_wire_tension_N'] / 1e3:.1f} kN (DAF "
               f"{stats['dynamic_amplification_factor']:.2f}), slack events "
               f"{stats['slack_events']}, max slamming {stats['max_slamming_force_N'] / 1e3:.1f} kN")
     if s["failure"]:
-        print(f"  {s['failure']}", file=sys.stderr)
+        print(f"  {_failure_line(result.status, s['failure'])}", file=sys.stderr)
     return result.exit_code
+
+
+def _failure_line(status: str, failure: dict) -> str:
+    """A run's failure in one line: when, what, where."""
+    f = dict(failure)
+    when = f" at t = {f.pop('time_s'):.3f} s" if "time_s" in f else ""
+    reason = f.pop("reason", f.pop("signal", ""))
+    rest = ", ".join(f"{k} {v}" for k, v in f.items())
+    return f"{status}{when}: {reason}{' (' + rest + ')' if rest else ''}"
 
 
 def _render_options(args: argparse.Namespace):

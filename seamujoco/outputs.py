@@ -24,41 +24,51 @@ class Recorder:
         self.columns: dict[str, list[str]] = {}
         self.frames: list[np.ndarray] = []
         self.lengths: list[float] = []
-        self.last_time = 0.0
         p = sim.lift.p
         g = -sim.model.opt.gravity[2]
         self.static_tension = (p.payload_mass + p.hook_mass
                                + p.wire_mass_per_length * p.wire_length) * g
 
-    def _add(self, name: str, values: dict[str, float]) -> None:
-        if name not in self.columns:
-            self.columns[name] = ["time_s", *values]
-        self.rows[name].append([self.sim.data.time, *values.values()])
+    def record(self) -> str | None:
+        """Append a row to each table, or, when a value is not finite, nothing: then the
+        name of the first such channel ("table.column")."""
+        rows = self._rows()
+        for name, values in rows.items():
+            for column, value in values.items():
+                if not math.isfinite(value):
+                    return f"{name}.{column}"
+        if not math.isfinite(self.sim.data.qpos.sum()):
+            return "replay.qpos"
+        t = self.sim.data.time
+        for name, values in rows.items():
+            if name not in self.columns:
+                self.columns[name] = ["time_s", *values]
+            self.rows[name].append([t, *values.values()])
+        self.frames.append(self.sim.data.qpos.copy())
+        self.lengths.append(self.sim.lift.length)
+        return None
 
-    def record(self) -> None:
+    def _rows(self) -> dict[str, dict[str, float]]:
         sim = self.sim
         d, ld = sim.data, sim.lift
-        self.last_time = d.time
         cog = sim.point_motions()["cog"]
         north, east, heading = sim.pose_ned()
-        self._add("vessel", {
+        vessel = {
             "cog_x_m": cog[0], "cog_y_m": cog[1], "cog_z_m": cog[2],
             "roll_deg": math.degrees(cog[9]), "pitch_deg": math.degrees(cog[10]),
             "yaw_deg": math.degrees(cog[11]), "north_m": north, "east_m": east,
-            "heading_deg": math.degrees(heading)})
+            "heading_deg": math.degrees(heading)}
         ch = ld.channels()
         m = sim.model
         slew, luff = (float(d.qpos[m.jnt_qposadr[m.actuator_trnid[i, 0]]])
                       for i in self.operator.servo)
         length = ld.length
-        self._add("crane", {
+        crane = {
             "slew_deg": math.degrees(slew), "luff_deg": math.degrees(luff),
             "crane_tip_x_m": ch.pop("crane_tip_x_m"), "crane_tip_y_m": ch.pop("crane_tip_y_m"),
             "crane_tip_z_m": ch.pop("crane_tip_z_m"), "wire_length_m": length,
-            "winch_speed_m_s": sim.payout_speed, "wire_tension_N": ch.pop("wire_tension_N")})
-        self._add("payload", ch)
-        self.frames.append(d.qpos.copy())
-        self.lengths.append(length)
+            "winch_speed_m_s": sim.payout_speed, "wire_tension_N": ch.pop("wire_tension_N")}
+        return {"vessel": vessel, "crane": crane, "payload": ch}
 
     def tables(self, dp) -> dict[str, dict[str, np.ndarray]]:
         out = {}
@@ -69,6 +79,13 @@ class Recorder:
         h = dp.history()
         if len(h["time"]):
             eta, hat, tau, sp = h["eta_measured"], h["eta_hat"], h["tau_command"], h["set_point"]
+            # an unstable run's last control instants may have seen its non-finite state
+            keep = np.isfinite(eta).all(axis=1) & np.isfinite(hat).all(axis=1) & np.isfinite(
+                tau).all(axis=1)
+            if "vessel" in out:
+                keep &= h["time"] <= out["vessel"]["time_s"][-1] + 1e-9
+            h = {**h, "time": h["time"][keep]}
+            eta, hat, tau, sp = eta[keep], hat[keep], tau[keep], sp[keep]
             out["dp"] = {
                 "time_s": h["time"],
                 "north_measured_m": eta[:, 0], "east_measured_m": eta[:, 1],
@@ -152,6 +169,30 @@ def summary(sc, env, status, failure, tables, extremes, declarations, *, simulat
         "statistics": stats,
         "events": events,
     }
+
+
+RUN_FILES = ("summary.json", "scenario.json", "environment.json", "replay.npz", "vessel.csv",
+             "crane.csv", "payload.csv", "dp.csv", "render.mp4")
+"""What a run writes into its folder (plots/*.png besides); summary.json, written last, first."""
+
+
+def invalidate(out_dir: Path) -> None:
+    """Remove the run a folder holds, its summary.json first and made durable before the
+    rest goes: a folder without summary.json is an unfinished run, never a finished one."""
+    summary_path = out_dir / "summary.json"
+    if summary_path.exists():
+        summary_path.unlink()
+        fd = os.open(out_dir, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+    for name in RUN_FILES[1:]:
+        (out_dir / name).unlink(missing_ok=True)
+    for leftover in out_dir.glob("*.tmp*"):
+        leftover.unlink(missing_ok=True)
+    for plot in (out_dir / "plots").glob("*.png"):
+        plot.unlink()
 
 
 def _write_atomic(path: Path, text: str) -> None:

@@ -22,8 +22,10 @@ NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 
 
 class _Spec(BaseModel):
+    # every float finite unless its field says otherwise (the water depth: inf is deep water)
     model_config = ConfigDict(extra="forbid", frozen=True, validate_by_alias=True,
-                              validate_by_name=False, serialize_by_alias=False)
+                              validate_by_name=False, serialize_by_alias=False,
+                              allow_inf_nan=False)
 
 
 class ConstantsSpec(_Spec):
@@ -68,7 +70,7 @@ class SeaSpec(_Spec):
     direction_assignment: Literal["paper", "random"] = "paper"
     omega_min_rad_s: Positive | None = None
     omega_max_rad_s: Positive | None = None
-    water_depth_m: Annotated[float, Field(gt=0)] = math.inf
+    water_depth_m: Annotated[float, Field(gt=0, allow_inf_nan=True)] = math.inf
     """Water depth, m; inf (the default) for deep water."""
     stretching: Literal["wheeler", "vertical"] = "wheeler"
 
@@ -578,7 +580,7 @@ class Scenario(EnvironmentSpec):
 
 def to_input_dict(spec: BaseModel) -> dict:
     """The specification as a scenario file would write it: keys as in the file, degrees
-    in ``_deg`` fields, unset optional values left out. ``model_validate`` of the result
+    in ``_deg`` (and ``_deg_s``) fields, unset optional values left out. ``model_validate`` of the result
     gives back an equal specification."""
     out: dict = {}
     for name, field in type(spec).model_fields.items():
@@ -590,8 +592,10 @@ def to_input_dict(spec: BaseModel) -> dict:
             out[key] = [to_input_dict(v) for v in value]
         elif value is None or (isinstance(value, float) and math.isinf(value)):
             continue  # unset, or the default deep water
-        elif key.endswith("_deg"):
-            out[key] = math.degrees(value)
+        elif key.endswith(("_deg", "_deg_s")):
+            # rounded: the degrees as written come back (30, not 29.999999999999996), so
+            # that the file loads to the same radians and the same digest
+            out[key] = round(math.degrees(value), 12)
         else:
             out[key] = value
     return out

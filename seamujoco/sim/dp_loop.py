@@ -87,10 +87,11 @@ class DPSimulation:
                 [s.position_noise_m, s.position_noise_m, s.heading_noise_rad])
         return eta
 
-    def step(self, k: int) -> None:
-        sim = self.sim
-        dt = sim.model.opt.timestep
+    def observe(self, k: int) -> None:
+        """At physics step ``k`` (a control instant: k a multiple of the control period's
+        steps): measure, update the controller and record its row."""
         if k % self.steps_per_control == 0:
+            sim = self.sim
             y = self.measure()
             self.measurements.append(y)
             self.times.append(sim.data.time)
@@ -100,6 +101,11 @@ class DPSimulation:
                 self.thrusters.command = out
             else:
                 self._direct = out
+
+    def step(self, k: int) -> None:
+        sim = self.sim
+        dt = sim.model.opt.timestep
+        self.observe(k)
         if self.thrusters is not None:
             self.thrusters.step(dt)
             sim.body_external[:] = self.thrusters.body_load_vector()
@@ -122,7 +128,7 @@ class DPSimulation:
         recs = self.controller.records
         extra = {}
         alloc = self.controller.allocator
-        if alloc is not None:
+        if alloc is not None and recs:
             actual = np.array(self.actual_forces)
             commands = np.array([alloc.thruster_commands(r.forces) for r in recs])
             extra = {"tau_actual": actual @ alloc.b.T,

@@ -240,12 +240,80 @@ def recorded_summary(out_dir: Path, digest: str) -> dict | None:
     return summary if summary.get("scenario_sha256") == digest else None
 
 
-def _prepare_folder(out_dir: Path, digest: str, force: bool) -> None:
-    if out_dir.exists() and any(out_dir.iterdir()) and not force:
+def _check_folder(out_dir: Path, digest: str, force: bool) -> None:
+    """Refuse a folder that holds another run (or other files) unless forced; touches nothing."""
+    if out_dir.exists() and not out_dir.is_dir():
+        raise InputError(f"--out {out_dir}: is a file, not a folder")
+    if out_dir.is_dir() and any(out_dir.iterdir()) and not force:
         if recorded_summary(out_dir, digest) is None:
             raise InputError(f"--out {out_dir}: holds another run (or other files); choose "
                              f"another folder or pass --force to overwrite it")
-    (out_dir / "plots").mkdir(parents=True, exist_ok=True)
+
+
+def _prepare_folder(out_dir: Path) -> None:
+    """Make the folder, or invalidate the run it holds before anything new is written: its
+    summary.json goes first, so that a folder is either a finished run (summary.json
+    present, written last) or recognisably unfinished, whenever the process dies."""
+    from seamujoco import outputs
+
+    try:
+        (out_dir / "plots").mkdir(parents=True, exist_ok=True)
+        outputs.invalidate(out_dir)
+    except OSError as exc:
+        raise InputError(f"--out {out_dir}: cannot be written ({exc.strerror})") from None
+
+
+class _WarningLog:
+    """MuJoCo's warnings of this run, kept for its summary instead of MuJoCo's default
+    MUJOCO_LOG.TXT in the working folder (the handler is process-wide: restored after)."""
+
+    def __init__(self) -> None:
+        self.messages: list[str] = []
+
+    def __call__(self, message) -> None:
+        text = message.decode(errors="replace") if isinstance(message, bytes) else str(message)
+        if len(self.messages) < 20:
+            self.messages.append(text.strip())
+
+    def __enter__(self):
+        self.previous = mujoco.get_mju_user_warning()
+        mujoco.set_mju_user_warning(self)
+        return self
+
+    def __exit__(self, *_exc) -> None:
+        mujoco.set_mju_user_warning(self.previous)
+
+
+_RESETTING_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
+                       mujoco.mjtWarning.mjWARN_BADQACC)
+
+
+def _divergence(m, d, time_s: float, log: _WarningLog, channel: str | None = None,
+                step_start: float | None = None) -> dict:
+    """The failure of a run whose state or loads became non-finite at ``time_s``: MuJoCo's
+    warning (it resets the state on NaN, inf or huge positions, velocities or accelerations)
+    with the degree of freedom and its body, or the first non-finite recorded channel.
+    ``step_start``: the start of the step in which MuJoCo reset; a bad position or velocity
+    is then the state the step started from."""
+    failure: dict = {"reason": "non-finite state", "time_s": time_s}
+    for kind in _RESETTING_WARNINGS:
+        stat = d.warning[kind]
+        if stat.number:
+            dof = int(stat.lastinfo)
+            failure["warning"] = kind.name
+            if step_start is not None and kind != mujoco.mjtWarning.mjWARN_BADQACC:
+                failure["time_s"] = step_start
+            if 0 <= dof < m.nv:
+                failure["dof"] = dof
+                failure["body"] = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY,
+                                                    int(m.dof_bodyid[dof]))
+            break
+    if channel is not None:
+        failure["reason"] = "non-finite value recorded"
+        failure["channel"] = channel
+    if log.messages:
+        failure["mujoco_warning"] = log.messages[-1]
+    return failure
 
 
 def run(scenario: Scenario, out_dir, *, force: bool = False, progress: bool | None = None,
@@ -265,18 +333,21 @@ def run(scenario: Scenario, out_dir, *, force: bool = False, progress: bool | No
         except ValueError:  # not the main thread: no handlers
             pass
     try:
-        return _run(scenario, Path(out_dir), force, progress, plots, stop)
+        # a diverging state is caught and reported as "unstable": numpy's warnings on its
+        # non-finite values would only be noise on stderr
+        with _WarningLog() as log, np.errstate(all="ignore"):
+            return _run(scenario, Path(out_dir), force, progress, plots, stop, log)
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
 
 
 def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
-         plots: bool | None, stop: dict) -> RunResult:
+         plots: bool | None, stop: dict, log: _WarningLog) -> RunResult:
     from seamujoco import outputs
 
     digest = scenario_digest(scenario)
-    _prepare_folder(out_dir, digest, force)
+    _check_folder(out_dir, digest, force)
     sc = scenario
     env = Environment.realise(sc)
     vessel = vessel_data(sc.vessel, rho=sc.constants.rho_water, g=sc.constants.g,
@@ -293,13 +364,13 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
     m, d, loads = sim.model, sim.data, sim.lift
     declarations = [sim.loads.declaration, loads.declaration]
     fingerprint = env.fingerprint()
+    _prepare_folder(out_dir)  # only now: bad input found while building leaves it untouched
 
     steps = round(sc.duration_s / dt)
     record_every = round(sc.output.record_period_s / dt)
     status, failure = "completed", None
     cpu0, wall0 = time.process_time(), time.perf_counter()
     bar = outputs.progress_bar(sc.duration_s, progress)
-    bad_qacc = mujoco.mjtWarning.mjWARN_BADQACC
     sensors = d.sensordata
     a0, a1, a2, a3 = loads.h.sling_sensors
     slide = loads.h.wire_slide_dof
@@ -307,10 +378,13 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
     box = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "payload_box")
     vz_dof = loads.h.payload_dof + 2
     statistics_from = sc.output.statistics_from_s - 1e-9
+    done = 0  # steps completed with a finite state
     try:
         loads.apply(d.time)  # the loads at the start, for the first row (the step redoes them)
-        recorder.record()
-        for k in range(steps):
+        bad = recorder.record()
+        if bad is not None:
+            status, failure = "unstable", _divergence(m, d, d.time, log, bad)
+        for k in range(steps if failure is None else 0):
             if stop["signal"]:
                 status = "interrupted"
                 failure = {"signal": stop["signal"], "time_s": d.time}
@@ -318,12 +392,11 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
             driver.update()
             started = d.time
             dp.step(k)
-            if d.warning[bad_qacc].number or not math.isfinite(d.qacc[0]):
-                # MuJoCo has reset the state: report the step that diverged
-                dof = int(d.warning[bad_qacc].lastinfo)
-                body = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, int(m.dof_bodyid[dof]))
-                status = "unstable"
-                failure = {"time_s": started + dt, "body": body, "dof": dof}
+            # MuJoCo resets a non-finite state (time back to 0) and warns; a non-finite
+            # acceleration is caught here before it reaches the state
+            if d.time < started + 0.5 * dt or not math.isfinite(d.qacc[0]):
+                status, failure = "unstable", _divergence(m, d, started + dt, log,
+                                                         step_start=started)
                 break
             if d.time >= statistics_from:
                 extremes.update(-applied[slide], (sensors[a0], sensors[a1], sensors[a2],
@@ -333,10 +406,22 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
                 else:
                     extremes.last_vz = d.qvel[vz_dof]
             if (k + 1) % record_every == 0:
-                recorder.record()
+                bad = recorder.record()
+                # a reset in the very first step leaves the time at dt as usual: the count
+                if bad is not None or any(d.warning[w].number for w in _RESETTING_WARNINGS):
+                    status, failure = "unstable", _divergence(m, d, d.time, log, bad)
+                    break
                 bar.advance_to(d.time)
+            done = k + 1
             if driver.stop:
                 break
+        if failure is None:
+            if any(d.warning[w].number for w in _RESETTING_WARNINGS) or not (
+                    math.isfinite(d.qpos.sum()) and math.isfinite(d.qvel.sum())):
+                status, failure = "unstable", _divergence(m, d, d.time, log)
+                done -= 1
+            else:
+                dp.observe(done)  # the controller's row at the last instant, as the others
     finally:
         bar.close()
     cpu, wall = time.process_time() - cpu0, time.perf_counter() - wall0
@@ -348,7 +433,7 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
                    "models": [dec.name for dec in seen]}
     tables = recorder.tables(dp)
     summary = outputs.summary(sc, env, status, failure, tables, extremes, declarations,
-                              simulated=recorder.last_time, cpu=cpu, wall=wall,
+                              simulated=done * dt, cpu=cpu, wall=wall,
                               static_tension=recorder.static_tension, digest=digest,
                               events=driver.log)
     outputs.write(out_dir, env, tables, summary, recorder.replay(), to_input_dict(sc),

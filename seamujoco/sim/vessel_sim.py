@@ -8,6 +8,7 @@ import numpy as np
 
 from seamujoco.conventions import pose_world_to_ned
 from seamujoco.environment import Environment
+from seamujoco.errors import InputError
 from seamujoco.hydro._hull_kernel import vessel_step_kernel
 from seamujoco.hydro.hull_loads import SLOW_TIME_CONSTANT, HullLoads, rotation_to_roll_pitch_yaw
 from seamujoco.model import lift
@@ -76,7 +77,9 @@ class VesselSimulation:
         local = (d.xipos[others] - d.xpos[h.body]) @ rot  # centres in the vessel frame
         hull_mass = self.vessel.mass - masses.sum()
         if hull_mass <= 0:
-            raise ValueError("the lifting system weighs more than the vessel's displacement")
+            raise InputError(f"payload.mass_kg: the lifting system ({masses.sum() / 1e3:.4g} t "
+                             f"with crane, wire and payload) must weigh less than the vessel "
+                             f"({self.vessel.mass / 1e3:.4g} t)")
         cog = (self.vessel.mass * self.vessel.centre_of_gravity - masses @ local) / hull_mass
         m.body_mass[h.body] = hull_mass
         m.body_ipos[h.body] = cog

@@ -1,0 +1,173 @@
+"""A run folder never reports a result that was not computed (issue 13, data integrity):
+a non-finite state ends the run as "unstable", a forced run invalidates the run it
+replaces before writing anything, the summary's simulated time is the time stepped, and
+every CSV covers the same instants."""
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import seamujoco
+from seamujoco.outputs import read_csv
+from seamujoco.scenario import Scenario
+from seamujoco.sim import vessel_sim
+from seamujoco.sim.runner import scenario_digest
+
+ROOT = Path(__file__).resolve().parents[1]
+QUICK = ROOT / "scenarios" / "quick.toml"
+
+
+def _scenario(tmp_path, body: str, name: str = "case.toml") -> Path:
+    path = tmp_path / name
+    path.write_text(f'include = "{QUICK}"\n{body}')
+    return path
+
+
+def _all_csv_values_finite(folder: Path) -> bool:
+    return all(np.isfinite(np.column_stack(list(read_csv(p).values()))).all()
+               for p in folder.glob("*.csv"))
+
+
+@pytest.mark.parametrize("when_s", [0.0, 1.234])
+def test_a_non_finite_load_ends_the_run_as_unstable(tmp_path, monkeypatch, when_s):
+    """A load that turns NaN (here the thrusters' force on the hull, in the step that starts
+    at ``when_s``) reaches MuJoCo's state; the run must stop as unstable at that time with
+    MuJoCo's warning, keep only finite rows, and leave no MUJOCO_LOG.TXT in the working
+    folder."""
+    original = vessel_sim.VesselSimulation.step
+
+    def step_with_nan(self):
+        if self.data.time >= when_s - 1e-9:
+            self.body_external[0] = math.nan
+        original(self)
+
+    monkeypatch.setattr(vessel_sim.VesselSimulation, "step", step_with_nan)
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "out"
+    result = seamujoco.run(_scenario(tmp_path, "duration_s = 3.0\n"), out, plots=False)
+    assert result.status == "unstable" and result.exit_code == 1
+    summary = json.loads((out / "summary.json").read_text())
+    failure = summary["failure"]
+    assert failure["reason"].startswith("non-finite")
+    # the state the step from when_s ends in is the first non-finite one
+    assert failure["time_s"] == pytest.approx(when_s + 0.005, abs=0.0051)
+    assert summary["simulated_s"] <= failure["time_s"] + 1e-9
+    assert "mujoco_warning" in failure or "channel" in failure
+    assert _all_csv_values_finite(out)
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
+
+
+def test_simulated_time_is_the_time_stepped_and_every_table_covers_it(tmp_path):
+    """2.03 s at 0.005 s with records every 0.1 s: simulated_s is 2.03 (not the last record,
+    2.0), and dp.csv (control period 0.1 s) has a row at every record instant."""
+    out = tmp_path / "out"
+    result = seamujoco.run(_scenario(tmp_path, "duration_s = 2.03\n"), out, plots=False)
+    assert result.status == "completed"
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["simulated_s"] == pytest.approx(2.03, abs=1e-9)
+    times = {name: read_csv(out / f"{name}.csv")["time_s"]
+             for name in ("vessel", "crane", "payload", "dp")}
+    assert len(times["vessel"]) == 21  # 0, 0.1, ..., 2.0
+    for name, t in times.items():
+        np.testing.assert_allclose(t, times["vessel"], atol=1e-9, err_msg=name)
+
+
+def test_scenario_json_is_strict_json_and_loads_back_to_the_same_digest(tmp_path):
+    out = tmp_path / "out"
+    seamujoco.run(_scenario(tmp_path, "duration_s = 0.2\n[sea]\nwater_depth_m = 60.0\n"), out,
+                  plots=False)
+    text = (out / "scenario.json").read_text()
+    again = json.loads(text, parse_constant=lambda c: pytest.fail(f"{c} in scenario.json"))
+    summary = json.loads((out / "summary.json").read_text())
+    assert scenario_digest(Scenario.model_validate(again)) == summary["scenario_sha256"]
+
+
+def _start(scenario: Path, out: Path) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "seamujoco", "run", str(scenario), "--out",
+                             str(out), "--force"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+
+
+def _wait_for(condition, proc, limit_s: float = 120.0) -> bool:
+    start = time.monotonic()
+    while time.monotonic() - start < limit_s:
+        if condition():
+            return True
+        if proc.poll() is not None:
+            return condition()
+        time.sleep(0.005)
+    return False
+
+
+RUN_FILES = ("vessel.csv", "crane.csv", "payload.csv", "dp.csv", "replay.npz",
+             "environment.json", "scenario.json")
+
+
+def _files(out: Path) -> dict[str, bytes]:
+    return {p.relative_to(out).as_posix(): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+
+
+def _folder_is_finished_or_unfinished(out: Path, old_files: dict, new_digest: str) -> None:
+    """A summary.json present is either the old run's, with every old file as it was (the
+    forced run had not started to replace it), or the new run's with all of its files;
+    otherwise the folder is recognisably unfinished (no summary.json)."""
+    summary_path = out / "summary.json"
+    if not summary_path.exists():
+        return
+    if summary_path.read_bytes() == old_files["summary.json"]:
+        assert _files(out) == old_files
+    else:
+        assert json.loads(summary_path.read_text())["scenario_sha256"] == new_digest
+        for name in RUN_FILES:
+            assert (out / name).exists(), name
+
+
+@pytest.mark.parametrize("moment", ["building", "stepping", "writing"])
+def test_kill_9_during_a_forced_run_never_leaves_a_mixed_folder(tmp_path, moment):
+    old = _scenario(tmp_path, "duration_s = 1.0\n", "old.toml")
+    new = _scenario(tmp_path, "duration_s = 60.0\nseed = 11\n", "new.toml")
+    out = tmp_path / "out"
+    assert seamujoco.run(old, out, plots=True).status == "completed"
+    old_files = _files(out)
+    new_digest = scenario_digest(seamujoco.load_scenario(new))
+    proc = _start(new, out)
+    try:
+        if moment == "building":
+            time.sleep(1.0)
+        elif moment == "stepping":  # the old summary is gone once the model is built
+            assert _wait_for(lambda: not (out / "summary.json").exists(), proc)
+            time.sleep(1.0)
+        else:  # the first file of the new run's outputs
+            assert _wait_for(lambda: (out / "scenario.json").exists(), proc)
+        proc.send_signal(signal.SIGKILL)
+    finally:
+        proc.wait(timeout=60)
+    _folder_is_finished_or_unfinished(out, old_files, new_digest)
+    if moment == "stepping":  # killed mid-run: no summary at all, and none of the old files
+        assert not (out / "summary.json").exists()
+        assert not list(out.glob("*.csv")) and not list((out / "plots").glob("*.png"))
+
+
+def test_bad_input_found_while_building_leaves_the_old_run_whole(tmp_path):
+    """A scenario whose payload weighs more than the vessel displaces is refused after the
+    folder check: the forced run must not have removed the run that is there."""
+    out = tmp_path / "out"
+    assert seamujoco.run(_scenario(tmp_path, "duration_s = 0.2\n"), out,
+                         plots=False).status == "completed"
+    before = {p.name: p.read_bytes() for p in out.glob("*.csv")}
+    heavy = _scenario(tmp_path, "duration_s = 0.2\n[payload]\nmass_kg = 1.0e9\n", "heavy.toml")
+    code = subprocess.run([sys.executable, "-m", "seamujoco", "run", str(heavy), "--out", str(out),
+                           "--force"], capture_output=True, text=True)
+    assert code.returncode == 2, code.stderr
+    assert "Traceback" not in code.stderr and len(code.stderr.strip().splitlines()) == 1
+    assert (out / "summary.json").exists()
+    assert {p.name: p.read_bytes() for p in out.glob("*.csv")} == before
+    assert os.path.exists(out / "replay.npz")
