@@ -157,6 +157,16 @@ class HullLoads:
         self._xim[:] = x.imag
         self._x_heading = heading
 
+    def set_flow(self, current, wind) -> None:
+        """From now on this current and wind (world x, y components, m/s; the wind with its
+        gusts) in place of the environment's: for a model that receives the flow at a point
+        over ports (a level 1-2 co-simulation model, seamujoco.cosim)."""
+        index = _hull_kernel.PARAMS.index
+        self.params[index("current_x")], self.params[index("current_y")] = current[0], current[1]
+        self.params[index("wind_mean")] = math.hypot(wind[0], wind[1])
+        self.params[index("wind_direction")] = math.atan2(wind[1], wind[0])
+        self.gust[0] = 0.0
+
     def follow_heading(self) -> None:
         """Before each step: the excitation follows the seakeeping frame's heading."""
         self._update_excitation(self.slow[2])

@@ -118,6 +118,20 @@ class LiftLoads:
         self.length = lift.wire_length(model, self.h, params)
         self._follow_length()
 
+    def set_flow(self, current, wind) -> None:
+        """From now on a uniform current and wind (world x, y components, m/s) in place of
+        the environment's profiles: for a model that receives the flow at one point over
+        ports (a level 1-2 co-simulation model, seamujoco.cosim)."""
+        self.current[:, 1] = current[0]
+        self.current[:, 2] = current[1]
+        speed = math.hypot(wind[0], wind[1])
+        self.wind_mean[:] = speed
+        self.gust_amp[:] = 0.0
+        if speed > 0.0:
+            index = _lift_kernel.PARAM_INDEX
+            self.params[index["wind_cos"]] = wind[0] / speed
+            self.params[index["wind_sin"]] = wind[1] / speed
+
     def _follow_length(self) -> None:
         p, length = self.p, self.length
         self.params[self._segment] = length / p.segments

@@ -1,0 +1,325 @@
+"""Building seamujoco's FMUs (FMI 2.0 co-simulation, pythonfmu's runtime) and the OSP files
+that connect them.
+
+An FMU is a zip: ``modelDescription.xml`` (written here from the slave's ports, with units,
+descriptions and ModelStructure/InitialUnknowns), ``binaries/linux64/<model>.so``
+(pythonfmu's prebuilt wrapper), and ``resources/``: a loader module naming the slave class,
+pythonfmu's Python side, ``cosim.json`` and what the model carries (the environment
+realisation, or the scenario as run). The slaves import seamujoco from the installation that
+built them (its path is in ``resources/python_path.txt``). Beside each FMU an
+``<model>_OspModelDescription.xml`` lists its variable groups (OSP's extension): the wave
+components and each query point, so a cosim user connects groups, not hundreds of ports.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import sysconfig
+import tempfile
+import uuid
+import zipfile
+from pathlib import Path
+from xml.etree.ElementTree import Element, SubElement, tostring
+from xml.dom.minidom import parseString
+
+from seamujoco.cosim import ports
+from seamujoco.errors import InputError
+
+CLASSES = {"environment": "SeamujocoEnvironment", "vessel": "SeamujocoVessel",
+           "lift": "SeamujocoLift"}
+_SLAVES = {"SeamujocoEnvironment": "EnvironmentSlave", "SeamujocoVessel": "VesselSlave",
+           "SeamujocoLift": "LiftSlave"}
+
+
+def _pythonfmu():
+    try:
+        import pythonfmu
+    except ImportError:
+        raise InputError("seamujoco fmu: needs the cosim extra (pip install 'seamujoco[cosim]')"
+                         ) from None
+    return Path(pythonfmu.__file__).parent
+
+
+def _loader(model: str) -> str:
+    slave = _SLAVES[model]
+    return (f'"""Loads seamujoco\'s {slave} as the FMU\'s slave class."""\n'
+            "import sys\nfrom pathlib import Path\n\n"
+            "for _p in (Path(__file__).parent / 'python_path.txt').read_text().splitlines():\n"
+            "    if _p and _p not in sys.path:\n        sys.path.append(_p)\n\n"
+            f"from seamujoco.cosim.slaves import {slave}\n\n\n"
+            f"class {model}({slave}):\n    pass\n")
+
+
+def _python_path() -> str:
+    import seamujoco
+
+    paths = [str(Path(seamujoco.__file__).resolve().parents[1]),
+             sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]]
+    return "\n".join(dict.fromkeys(paths)) + "\n"
+
+
+def _model_description(slave, model: str) -> bytes:
+    """FMI 2.0 modelDescription.xml of a slave instance: every port with its unit and
+    description; outputs listed in Outputs and InitialUnknowns."""
+    from pythonfmu import Fmi2Causality
+
+    root = Element("fmiModelDescription", {
+        "fmiVersion": "2.0", "modelName": model, "guid": "{" + str(uuid.uuid4()) + "}",
+        "description": type(slave).description, "author": "seamujoco",
+        "generationTool": "seamujoco fmu (pythonfmu runtime)",
+        "variableNamingConvention": "structured", "numberOfEventIndicators": "0"})
+    SubElement(root, "CoSimulation", {
+        "modelIdentifier": model, "needsExecutionTool": "true",
+        "canHandleVariableCommunicationStepSize": "true", "canInterpolateInputs": "false",
+        "canBeInstantiatedOnlyOncePerProcess": "false", "canGetAndSetFMUstate": "false",
+        "canSerializeFMUstate": "false", "canNotUseMemoryManagementFunctions": "true"})
+    units = SubElement(root, "UnitDefinitions")
+    for name in sorted(set(slave.units.values())):
+        unit = SubElement(units, "Unit", {"name": name})
+        SubElement(unit, "BaseUnit", {k: str(v) for k, v in ports.UNITS[name].items()})
+    SubElement(root, "DefaultExperiment", {"startTime": "0", "stepSize": "0.01"})
+    variables = SubElement(root, "ModelVariables")
+    outputs = []
+    for index, var in enumerate(slave.vars.values(), start=1):
+        causality = var.causality.name
+        attrib = {"name": var.name, "valueReference": str(var.value_reference),
+                  "description": var.description or "", "causality": causality,
+                  "variability": var.variability.name}
+        if causality == "output":
+            attrib["initial"] = "calculated"
+            outputs.append(index)
+        node = SubElement(variables, "ScalarVariable", attrib)
+        kind = type(var).__name__
+        typed = {}
+        if causality == Fmi2Causality.input.name:
+            start = var.getter()
+            typed["start"] = (repr(float(start)) if kind == "Real" else
+                              str(int(start)) if kind == "Integer" else str(start))
+        if kind == "Real":
+            typed["unit"] = slave.units[var.value_reference]
+        SubElement(node, kind, typed)
+    structure = SubElement(root, "ModelStructure")
+    out_node = SubElement(structure, "Outputs")
+    init_node = SubElement(structure, "InitialUnknowns")
+    for index in outputs:
+        SubElement(out_node, "Unknown", {"index": str(index)})
+        SubElement(init_node, "Unknown", {"index": str(index)})
+    return parseString(tostring(root, "UTF-8")).toprettyxml(encoding="UTF-8")
+
+
+def _groups(slave) -> dict[str, list[str]]:
+    """OSP variable groups: the wave components (one group each, inside "waves"), the
+    constants, and each query point's position and flow."""
+    names = [v.name for v in slave.vars.values()]
+    groups: dict[str, list[str]] = {}
+    constants = [n for n in names if n in {c[0] for c in ports.CONSTANTS} | {"water_depth"}]
+    if constants:
+        groups["constants"] = constants
+    for name in names:
+        head = name.split(".")[0]
+        if "." in name and (head.startswith(("wave_", "point_")) or head in (
+                "hull_current", "hull_wind", "payload_flow", "vessel", "crane_load",
+                "crane_base", "payload", "crane_tip", "dp")):
+            groups.setdefault(head, []).append(name)
+    return groups
+
+
+def _osp_model_description(slave, path: Path) -> None:
+    root = Element("OspModelDescription", {
+        "xmlns": "https://open-simulation-platform.com/OspModelDescription/1.0.0",
+        "version": "1.0"})
+    node = SubElement(root, "VariableGroups")
+    groups = _groups(slave)
+    waves = [g for g in groups if g.startswith("wave_")]
+    if waves:
+        all_waves = SubElement(node, "Generic", {"name": "waves"})
+        for g in waves:
+            wave = SubElement(all_waves, "Generic", {"name": g})
+            for v in groups[g]:
+                SubElement(wave, "Variable", {"ref": v})
+    for g, members in groups.items():
+        if g.startswith("wave_"):
+            continue
+        group = SubElement(node, "Generic", {"name": g})
+        for v in members:
+            SubElement(group, "Variable", {"ref": v})
+    path.write_bytes(parseString(tostring(root, "UTF-8")).toprettyxml(encoding="UTF-8"))
+
+
+def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str]) -> Path:
+    """Write the FMU of ``kind`` ("environment", "vessel", "lift") to ``out`` with
+    ``config`` (cosim.json) and ``payload`` (resource file name -> text); returns it."""
+    runtime = _pythonfmu()
+    model = CLASSES[kind]
+    out = Path(out)
+    if out.suffix != ".fmu":
+        raise InputError(f"--out {out}: must name a .fmu file")
+    if not out.parent.is_dir():
+        raise InputError(f"--out {out}: folder {out.parent} does not exist")
+    with tempfile.TemporaryDirectory(prefix="seamujoco_fmu_") as tmp:
+        res = Path(tmp) / "resources"
+        res.mkdir()
+        (res / "cosim.json").write_text(json.dumps(config, indent=1, allow_nan=False))
+        for name, text in payload.items():
+            (res / name).write_text(text)
+        (res / f"{model.lower()}.py").write_text(_loader(model))
+        (res / "slavemodule.txt").write_text(model.lower())
+        (res / "python_path.txt").write_text(_python_path())
+        shutil.copytree(runtime, res / "pythonfmu", ignore=shutil.ignore_patterns(
+            "__pycache__", "resources", "tests"))
+        from seamujoco.cosim import slaves
+
+        slave = getattr(slaves, _SLAVES[model])(instance_name="description", resources=str(res))
+        description = _model_description(slave, model)
+        binary = runtime / "resources" / "binaries" / "linux64" / "libpythonfmu-export.so"
+        tmp_out = out.with_name(out.name + ".part")
+        with zipfile.ZipFile(tmp_out, "w", zipfile.ZIP_DEFLATED) as fmu:
+            fmu.writestr("modelDescription.xml", description)
+            fmu.write(binary, f"binaries/linux64/{model}.so")
+            for f in sorted(res.rglob("*")):
+                if f.is_file() and "__pycache__" not in f.parts:
+                    fmu.write(f, (Path("resources") / f.relative_to(res)).as_posix())
+        tmp_out.replace(out)
+        _osp_model_description(slave, out.with_name(f"{model}_OspModelDescription.xml"))
+    return out
+
+
+def _scenario_text(sc) -> str:
+    from seamujoco.scenario.schema import to_input_dict
+
+    return json.dumps(to_input_dict(sc), indent=1, allow_nan=False)
+
+
+def environment_fmu(sc, out: Path, points: int = 1, components: int | None = None) -> Path:
+    from seamujoco.environment import Environment
+
+    if points < 1 or points > 1000:
+        raise InputError(f"--points = {points}: must be between 1 and 1000")
+    env = Environment.realise(sc)
+    count = len(env.waves) if components is None else components
+    if not 0 <= count <= len(env.waves):
+        raise InputError(f"--components = {components}: must be between 0 and the "
+                         f"{len(env.waves)} components the scenario realises")
+    return build_fmu("environment", out, {"points": points, "components": count},
+                     {"environment.json": env.to_json()})
+
+
+def _consumer_config(sc, components: int) -> dict:
+    from seamujoco.hydro.vessel import vessel_data
+
+    v = vessel_data(sc.vessel, rho=sc.constants.rho_water, g=sc.constants.g, load_database=False)
+    wind = sc.vessel.wind
+    freeboard = v.geometry.depth - v.geometry.draft
+    return {"components": components, "stretching": sc.sea.stretching,
+            "draft": v.geometry.draft,
+            "wind_height": wind.height_m if wind.height_m is not None else 0.5 * freeboard}
+
+
+def vessel_fmu(sc, out: Path, components: int) -> Path:
+    return build_fmu("vessel", out, _consumer_config(sc, components),
+                     {"scenario.json": _scenario_text(sc)})
+
+
+def lift_fmu(sc, out: Path, components: int) -> Path:
+    return build_fmu("lift", out, _consumer_config(sc, components),
+                     {"scenario.json": _scenario_text(sc)})
+
+
+# the system: which environment point serves which consumer's flow
+SYSTEM_POINTS = {1: ("vessel", "hull_current"), 2: ("vessel", "hull_wind"),
+                 3: ("lift", "payload_flow")}
+
+
+def system(sc, folder: Path, step: float = 0.01) -> Path:
+    """All FMUs of a scenario and an OspSystemStructure.xml connecting them as the paper's
+    Fig. 3 (the DP inside the vessel FMU): environment -> vessel and lift (constants,
+    components, the flow at their query points, which they send), vessel motion -> lift,
+    lift's crane-base load -> vessel."""
+    from seamujoco.environment import Environment
+
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise InputError(f"--out {folder}: is a file, not a folder")
+    folder.mkdir(parents=True, exist_ok=True)
+    count = len(Environment.realise(sc).waves)
+    environment_fmu(sc, folder / "environment.fmu", points=len(SYSTEM_POINTS))
+    vessel_fmu(sc, folder / "vessel.fmu", count)
+    lift_fmu(sc, folder / "lift.fmu", count)
+    connections = environment_connections("environment", "vessel", count,
+                                          {p: f for p, (m, f) in SYSTEM_POINTS.items()
+                                           if m == "vessel"})
+    connections += environment_connections("environment", "lift", count,
+                                           {p: f for p, (m, f) in SYSTEM_POINTS.items()
+                                            if m == "lift"})
+    from seamujoco.cosim.slaves import CRANE_LOAD, MOTION
+
+    connections += [("vessel", n, "lift", n) for n in MOTION]
+    connections += [("lift", n, "vessel", n) for n in CRANE_LOAD]
+    write_structure(folder / "OspSystemStructure.xml",
+                    {"environment": "environment.fmu", "vessel": "vessel.fmu",
+                     "lift": "lift.fmu"}, connections, step,
+                    integer_connections=[("environment", "wave_count", c, "wave_count")
+                                         for c in ("vessel", "lift")],
+                    string_connections=[])
+    (folder / "system.json").write_text(json.dumps(
+        {"duration_s": sc.duration_s, "step_s": step, "title": sc.title,
+         "environment_fingerprint": Environment.realise(sc).fingerprint()}, indent=1))
+    return folder / "OspSystemStructure.xml"
+
+
+def environment_connections(env: str, model: str, count: int,
+                            points: dict[int, str]) -> list[tuple[str, str, str, str]]:
+    """Real connections from the environment to a consumer: constants, depth, ``count``
+    wave components, and for each environment point p the consumer's flow port ``points[p]``
+    (its position out to the point, the current and wind back)."""
+    out = [(env, n, model, n) for n, _u, _t in ports.CONSTANTS + (ports.DEPTH,)]
+    for k in range(1, count + 1):
+        out += [(env, ports.wave_name(k, f), model, ports.wave_name(k, f))
+                for f, _u, _t in ports.WAVE_FIELDS]
+    for p, flow in points.items():
+        out += [(model, f"{flow}.{a}", env, ports.point_name(p, a)) for a in ports.AXES]
+        out += [(env, ports.point_name(p, f"{q}_{a}"), model, f"{flow}.{q}_{a}")
+                for q in ("current", "wind") for a in ports.AXES]
+    return out
+
+
+def write_structure(path: Path, simulators: dict[str, str], connections, step: float,
+                    integer_connections=(), string_connections=(),
+                    initial_values: dict | None = None) -> None:
+    """OspSystemStructure.xml: simulators (name -> FMU file relative to the folder), Real
+    connections (source, variable, target, variable), the base step."""
+    ns = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
+    root = Element("OspSystemStructure", {"xmlns": ns, "version": "0.1"})
+    SubElement(root, "StartTime").text = "0.0"
+    SubElement(root, "BaseStepSize").text = repr(float(step))
+    SubElement(root, "Algorithm").text = "fixedStep"
+    sims = SubElement(root, "Simulators")
+    for name, source in simulators.items():
+        sim = SubElement(sims, "Simulator", {"name": name, "source": source})
+        values = (initial_values or {}).get(name)
+        if values:
+            node = SubElement(sim, "InitialValues")
+            for var, value in values.items():
+                iv = SubElement(node, "InitialValue", {"variable": var})
+                SubElement(iv, "Real", {"value": repr(float(value))})
+    conns = SubElement(root, "Connections")
+    for kind, items in (("VariableConnection", connections),
+                        ("VariableConnection", integer_connections),
+                        ("VariableConnection", string_connections)):
+        for a, va, b, vb in items:
+            c = SubElement(conns, kind)
+            SubElement(c, "Variable", {"simulator": a, "name": va})
+            SubElement(c, "Variable", {"simulator": b, "name": vb})
+    Path(path).write_bytes(parseString(tostring(root, "UTF-8")).toprettyxml(encoding="UTF-8"))
+
+
+def check_step(duration: float, step: float) -> None:
+    if not (math.isfinite(step) and step > 0):
+        raise InputError(f"--step = {step}: must be a positive number of seconds")
+    ratio = duration / step
+    if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio):
+        raise InputError(f"--step = {step}: must divide the duration {duration:g} s")
+
+

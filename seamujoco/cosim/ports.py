@@ -1,0 +1,92 @@
+"""The ports of seamujoco's FMUs: names, units, descriptions (one table for the model
+descriptions, the OSP variable groups, the system structure and the level detection).
+
+The environment's interface (paper §2-3, Table 1):
+
+* level 0: ``g``, ``rho_water``, ``rho_air``, ``nu_water`` (and ``water_depth``);
+* levels 1-2: query points ``point_<p>.x|y|z`` (inputs, m, default the origin) with
+  ``point_<p>.current_x|y|z`` and ``point_<p>.wind_x|y|z`` (m/s) and
+  ``point_<p>.elevation`` (m) at the FMU's time;
+* level 3: ``wave_count`` and, for k = 1..K by descending amplitude,
+  ``wave_<k>.amplitude`` (m), ``.omega`` (rad/s), ``.wavenumber`` (rad/m), ``.direction``
+  (rad, travelling towards, anticlockwise from +x) and ``.phase`` (rad, eps in
+  zeta = sum a sin(omega t - k.x - eps), paper eq. 2);
+* ``fingerprint``: SHA-256 of the content sent on the level 0 and level 3 ports
+  (:func:`port_fingerprint`), which every consumer recomputes from what it received;
+  ``environment_fingerprint``: that of the whole realisation (as ``seamujoco run`` records).
+
+World frame: z up, z = 0 at the mean water level; SI units and radians on every port.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+
+import numpy as np
+
+CONSTANTS = (("g", "m/s2", "acceleration of gravity"),
+             ("rho_water", "kg/m3", "density of sea water"),
+             ("rho_air", "kg/m3", "density of air"),
+             ("nu_water", "m2/s", "kinematic viscosity of sea water"))
+DEPTH = ("water_depth", "m", "water depth (inf: deep water)")
+WAVE_FIELDS = (("amplitude", "m", "amplitude"),
+               ("omega", "rad/s", "angular frequency"),
+               ("wavenumber", "rad/m", "wavenumber at the water depth"),
+               ("direction", "rad", "direction of travel, anticlockwise from +x"),
+               ("phase", "rad", "phase eps in a sin(omega t - k.x - eps)"))
+POINT_OUTPUTS = (("current_x", "m/s", "current velocity, x"),
+                 ("current_y", "m/s", "current velocity, y"),
+                 ("current_z", "m/s", "current velocity, z"),
+                 ("wind_x", "m/s", "wind velocity, x"),
+                 ("wind_y", "m/s", "wind velocity, y"),
+                 ("wind_z", "m/s", "wind velocity, z"),
+                 ("elevation", "m", "surface elevation above the point"))
+AXES = ("x", "y", "z")
+
+UNITS = {"m": {"m": 1}, "m/s": {"m": 1, "s": -1}, "m/s2": {"m": 1, "s": -2},
+         "kg/m3": {"kg": 1, "m": -3}, "m2/s": {"m": 2, "s": -1}, "rad": {"rad": 1},
+         "rad/s": {"rad": 1, "s": -1}, "rad/s2": {"rad": 1, "s": -2},
+         "rad/m": {"rad": 1, "m": -1}, "N": {"kg": 1, "m": 1, "s": -2},
+         "N.m": {"kg": 1, "m": 2, "s": -2}, "1": {}, "kg": {"kg": 1}}
+"""The units on the ports, as FMI 2 base units (exponents of SI base units)."""
+
+
+def wave_name(k: int, field: str) -> str:
+    return f"wave_{k}.{field}"
+
+
+def point_name(p: int, field: str) -> str:
+    return f"point_{p}.{field}"
+
+
+def port_content(constants, water_depth: float, amplitude, omega, wavenumber, direction,
+                 phase) -> dict:
+    """What the level 0 and level 3 ports carry, as exact text (float.hex): constants (4,),
+    depth, and the K components' arrays (K,)."""
+    def exact(values):
+        return [float(v).hex() for v in np.asarray(values, float).ravel()]
+
+    return {"constants": exact(constants), "water_depth": float(water_depth).hex(),
+            "waves": {"amplitude": exact(amplitude), "omega": exact(omega),
+                      "wavenumber": exact(wavenumber), "direction": exact(direction),
+                      "phase": exact(phase)}}
+
+
+def port_fingerprint(constants, water_depth: float, amplitude, omega, wavenumber, direction,
+                     phase) -> str:
+    """SHA-256 (hex) of :func:`port_content`: the environment FMU sends it, and every
+    consumer computes it from the values it received and used; any difference in a bit of
+    a constant or a component changes it."""
+    text = json.dumps(port_content(constants, water_depth, amplitude, omega, wavenumber,
+                                   direction, phase), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def environment_port_fingerprint(env, count: int | None = None) -> str:
+    """:func:`port_fingerprint` of an Environment's first ``count`` components."""
+    c, w = env.constants, env.waves
+    k = len(w) if count is None else count
+    return port_fingerprint((c.g, c.rho_water, c.rho_air, c.nu_water), env.water_depth,
+                            w.amplitude[:k], w.omega[:k], w.wavenumber[:k], w.direction[:k],
+                            w.phase[:k])

@@ -1,0 +1,275 @@
+"""Running an OSP system structure with libcosimpy (OSP cosim itself), and what the paper
+proposes in §5 on top: each model's specification level detected from its connections, the
+co-simulation's level, the refusal of a second environment, and the fingerprint check.
+
+Level of a model (paper §5): only constants connected from the environment -> 0; current or
+wind connected without the model sending the query point's position -> 1; with it -> 2;
+wave components connected -> 3. The co-simulation's level is the lowest of the models that
+consume the environment; models connected to none of its outputs (controllers) take no part.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+from xml.etree import ElementTree
+
+from seamujoco.cosim import ports
+from seamujoco.errors import InputError
+
+_LEVEL_NAMES = {0: "CONSTANTS", 1: "GLOBAL_CURRENT_WIND", 2: "SPATIAL_CURRENT_WIND", 3: "WAVES"}
+_ENV_INTERFACE = {c[0] for c in ports.CONSTANTS}
+
+
+def _local(tag: str) -> str:
+    return tag.rsplit("}", 1)[-1]
+
+
+@dataclass
+class Variable:
+    name: str
+    reference: int
+    kind: str  # Real, Integer, Boolean, String
+    causality: str
+
+
+def read_fmu_variables(path: Path) -> dict[str, Variable]:
+    """The variables of an FMU's modelDescription.xml by name."""
+    try:
+        with zipfile.ZipFile(path) as z:
+            root = ElementTree.fromstring(z.read("modelDescription.xml"))
+    except (OSError, KeyError, zipfile.BadZipFile, ElementTree.ParseError) as exc:
+        raise InputError(f"{path}: not a readable FMU ({exc})") from None
+    out = {}
+    for sv in root.iter("ScalarVariable"):
+        kind = next((_local(c.tag) for c in sv if _local(c.tag) in
+                     ("Real", "Integer", "Boolean", "String")), "Real")
+        out[sv.get("name")] = Variable(sv.get("name"), int(sv.get("valueReference")), kind,
+                                       sv.get("causality", "local"))
+    return out
+
+
+@dataclass
+class Structure:
+    folder: Path
+    step: float
+    simulators: dict[str, Path]
+    variables: dict[str, dict[str, Variable]]
+    connections: list[tuple[str, str, str, str]]  # source, variable, target, variable
+    initial_values: dict[str, dict[str, float]]
+
+
+def read_structure(folder: Path) -> Structure:
+    """OspSystemStructure.xml of ``folder``, checked: every FMU present, every connected
+    variable an output of its source and an input of its target, types alike."""
+    folder = Path(folder)
+    path = folder / "OspSystemStructure.xml"
+    if not path.is_file():
+        raise InputError(f"{folder}: has no OspSystemStructure.xml (seamujoco fmu system "
+                         f"writes one)")
+    try:
+        root = ElementTree.parse(path).getroot()
+    except ElementTree.ParseError as exc:
+        raise InputError(f"{path}: not valid XML ({exc})") from None
+    step = 0.01
+    sims: dict[str, Path] = {}
+    initial: dict[str, dict[str, float]] = {}
+    connections = []
+    for node in root.iter():
+        tag = _local(node.tag)
+        if tag == "BaseStepSize":
+            step = float(node.text)
+        elif tag == "Simulator":
+            name, source = node.get("name"), node.get("source")
+            fmu = folder / source
+            if not fmu.is_file():
+                raise InputError(f"{path}: simulator {name!r}: FMU {source} does not exist")
+            sims[name] = fmu
+            for iv in node.iter():
+                if _local(iv.tag) == "InitialValue":
+                    value = next(iter(iv))
+                    initial.setdefault(name, {})[iv.get("variable")] = float(value.get("value"))
+        elif tag == "VariableConnection":
+            a, b = [v for v in node if _local(v.tag) == "Variable"]
+            connections.append((a.get("simulator"), a.get("name"), b.get("simulator"),
+                                b.get("name")))
+    variables = {name: read_fmu_variables(fmu) for name, fmu in sims.items()}
+    for a, va, b, vb in connections:
+        for sim, var, causality in ((a, va, "output"), (b, vb, "input")):
+            if sim not in variables:
+                raise InputError(f"{path}: connection names an unknown simulator {sim!r}")
+            found = variables[sim].get(var)
+            if found is None:
+                raise InputError(f"{path}: connection names an unknown port {sim}.{var}")
+            if found.causality != causality:
+                raise InputError(f"{path}: {sim}.{var} is an {found.causality}, the "
+                                 f"connection needs an {causality}")
+        if variables[a][va].kind != variables[b][vb].kind:
+            raise InputError(f"{path}: {a}.{va} and {b}.{vb} are of different types")
+    for sim, values in initial.items():
+        for var in values:
+            if var not in variables[sim]:
+                raise InputError(f"{path}: initial value for an unknown port {sim}.{var}")
+    return Structure(folder, step, sims, variables, connections, initial)
+
+
+def environments(structure: Structure) -> list[str]:
+    """Simulators implementing the environment interface (level 0 outputs)."""
+    return [name for name, v in structure.variables.items()
+            if _ENV_INTERFACE <= {n for n, var in v.items() if var.causality == "output"}]
+
+
+def detect_levels(structure: Structure) -> dict:
+    """Each consumer's specification level from its connections with the environment, the
+    co-simulation's (lowest) level; refuses two environments."""
+    envs = environments(structure)
+    if len(envs) > 1:
+        raise InputError(f"{len(envs)} models implement the environment interface "
+                         f"({', '.join(envs)}): only one is permissible in a co-simulation")
+    if not envs:
+        raise InputError("no model implements the environment interface (outputs "
+                         "g, rho_water, rho_air, nu_water)")
+    env = envs[0]
+    levels: dict[str, int] = {}
+    for name in structure.simulators:
+        if name == env:
+            continue
+        received = {va for a, va, b, _vb in structure.connections if a == env and b == name}
+        sent = {vb for a, _va, b, vb in structure.connections if a == name and b == env}
+        if not received:
+            continue  # not in the sea environment (a controller)
+        level = 0
+        for var in received:
+            if var.startswith("wave_"):
+                level = max(level, 3)
+            elif var.startswith("point_") and var.split(".")[1].startswith(("current", "wind")):
+                point = var.split(".")[0]
+                fed_back = all(f"{point}.{a}" in sent for a in ports.AXES)
+                level = max(level, 2 if fed_back else 1)
+        levels[name] = level
+    lowest = min(levels.values()) if levels else 0
+    return {"environment": env,
+            "models": {n: {"level": lv, "level_name": _LEVEL_NAMES[lv]} for n, lv in levels.items()},
+            "cosimulation_level": {"level": lowest, "level_name": _LEVEL_NAMES[lowest]}}
+
+
+def run_structure(folder: Path, out: Path, step: float | None = None,
+                  duration: float | None = None, progress: bool | None = None) -> dict:
+    """Run the system in ``folder`` for ``duration`` s (default: system.json's) at the
+    communication ``step`` (default: the structure's); one CSV per FMU in ``out`` (every
+    output at every step) and summary.json with levels and the fingerprint check."""
+    structure = read_structure(folder)
+    levels = detect_levels(structure)
+    info = {}
+    if (Path(folder) / "system.json").is_file():
+        info = json.loads((Path(folder) / "system.json").read_text())
+    duration = float(duration if duration is not None else info.get("duration_s", 0.0))
+    step = float(step if step is not None else structure.step)
+    if not (math.isfinite(duration) and duration > 0):
+        raise InputError(f"duration = {duration}: must be a positive number of seconds")
+    from seamujoco.cosim.build import check_step
+
+    check_step(duration, step)
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out {out}: is a file, not a folder")
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "summary.json").unlink(missing_ok=True)
+    try:
+        from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+        from libcosimpy.CosimExecution import CosimExecution
+        from libcosimpy.CosimObserver import CosimObserver
+    except ImportError:
+        raise InputError("seamujoco cosim: needs the cosim extra (pip install "
+                         "'seamujoco[cosim]')") from None
+
+    log_output_level(CosimLogLevel.WARNING)
+    structure_for_run = _with_step(structure, step, out)
+    execution = CosimExecution.from_osp_config_file(str(structure_for_run))
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer)
+    index = {name: execution.slave_index_from_instance_name(name)
+             for name in structure.simulators}
+    logged = {name: [v for v in vars_.values() if v.causality == "output" and v.kind == "Real"]
+              for name, vars_ in structure.variables.items()}
+    rows: dict[str, list[list[float]]] = {name: [] for name in structure.simulators}
+    steps = round(duration / step)
+    from seamujoco.outputs import progress_bar
+
+    bar = progress_bar(duration, progress)
+    cpu0, wall0 = time.process_time(), time.perf_counter()
+    status, failure = "completed", None
+    try:
+        for k in range(steps):  # (execution.start() would run on in a thread of its own)
+            if not execution.step():
+                status, failure = "failed", {"reason": "an FMU's step failed",
+                                             "time_s": k * step}
+                break
+            t = (k + 1) * step
+            for name, variables in logged.items():
+                refs = [v.reference for v in variables]
+                values = observer.last_real_values(index[name], refs) if refs else []
+                rows[name].append([t, *values])
+            bar.advance_to(t)
+    finally:
+        bar.close()
+    cpu, wall = time.process_time() - cpu0, time.perf_counter() - wall0
+    fingerprints = {}
+    for name, vars_ in structure.variables.items():
+        for var_name in ("fingerprint", "environment_fingerprint", "environment_fingerprint_used"):
+            var = vars_.get(var_name)
+            if var is not None and var.causality == "output":
+                value = observer.last_string_values(index[name], [var.reference])[0]
+                fingerprints.setdefault(name, {})[var_name] = (
+                    value.decode() if isinstance(value, bytes) else str(value))
+    from seamujoco.outputs import write_csv
+
+    import numpy as np
+
+    for name, variables in logged.items():
+        if rows[name]:
+            values = np.array(rows[name])
+            write_csv(out / f"{name}.csv", {"time_s": values[:, 0], **{
+                v.name: values[:, i + 1] for i, v in enumerate(variables)}})
+    env = levels["environment"]
+    shared = fingerprints.get(env, {}).get("fingerprint")
+    mismatched = [name for name, f in fingerprints.items()
+                  if "environment_fingerprint_used" in f and f["environment_fingerprint_used"] != shared]
+    if mismatched and status == "completed":
+        status = "failed"
+        failure = {"reason": "a model used another environment than the shared one",
+                   "models": mismatched}
+    summary = {
+        "status": status, "failure": failure, "simulated_s": steps * step if status ==
+        "completed" else (failure or {}).get("time_s", 0.0), "communication_step_s": step,
+        "cpu_s": cpu, "wall_s": wall, "environment": env,
+        "environment_fingerprint": fingerprints.get(env, {}).get("environment_fingerprint"),
+        "port_fingerprint": shared,
+        "models": {name: {**levels["models"].get(name, {"level": None,
+                                                          "level_name": "not in the sea"}),
+                          "fingerprint_used": fingerprints.get(name, {}).get(
+                              "environment_fingerprint_used")}
+                   for name in structure.simulators if name != env},
+        "cosimulation_level": levels["cosimulation_level"],
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    structure_for_run.unlink(missing_ok=True)
+    return summary
+
+
+def _with_step(structure: Structure, step: float, out: Path) -> Path:
+    """A copy of the structure with this base step, in the structure's folder (libcosim
+    resolves the FMU paths against it)."""
+    path = structure.folder / f".OspSystemStructure.{out.name}.xml"
+    text = (structure.folder / "OspSystemStructure.xml").read_text()
+    root = ElementTree.fromstring(text)
+    for node in root.iter():
+        if _local(node.tag) == "BaseStepSize":
+            node.text = repr(float(step))
+    ElementTree.register_namespace("", "http://opensimulationplatform.com/MSMI/OSPSystemStructure")
+    path.write_bytes(ElementTree.tostring(root, encoding="UTF-8", xml_declaration=True))
+    return path

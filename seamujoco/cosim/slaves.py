@@ -1,0 +1,452 @@
+"""seamujoco's models as FMI 2.0 co-simulation slaves (pythonfmu), split as in the paper's
+Fig. 3: the shared environment, the vessel (hull, Cummins, restoring, excitation from the
+received components, with its DP: reference model, wave filter, PID and allocation) and the
+lifting equipment (crane, winch, wire, slings and payload in MuJoCo, the model that
+``seamujoco run`` builds, driven by the vessel's motion).
+
+Each slave reads what it needs from its FMU's resources folder (``cosim.json`` and the
+scenario or the environment realisation), so an FMU needs no file at run time. The
+consumers build their sea from the ports only: constants and wave components as received
+(level 0 and 3), current and wind at their query points each communication step (level 2);
+they output the fingerprint of what they received and used (:mod:`seamujoco.cosim.ports`),
+and mark it changed when the received content changes during the run.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, String
+
+from seamujoco.cosim import ports
+
+_OUT, _IN = Fmi2Causality.output, Fmi2Causality.input
+_DISCRETE, _CONTINUOUS = Fmi2Variability.discrete, Fmi2Variability.continuous
+
+
+class _PortSlave(Fmi2Slave):
+    """Real ports kept in one array indexed by value reference (get/set in one call), with
+    a unit per port for the model description."""
+
+    author = "seamujoco"
+    license = "MIT"
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self.units: dict[int, str] = {}
+        self._real = np.zeros(0)
+        self._strings: dict[int, str] = {}
+        self._integers: dict[int, int] = {}
+        self.vr: dict[str, int] = {}
+        self.config = json.loads((Path(self.resources) / "cosim.json").read_text())
+
+    # ---- registration --------------------------------------------------------------------
+    def _real_port(self, name, causality, unit, description, start=0.0,
+                   variability=_CONTINUOUS) -> int:
+        ref = len(self.vars)
+        if ref >= self._real.size:
+            self._real = np.concatenate([self._real, np.zeros(max(64, ref + 1))])
+        self._real[ref] = start
+        array = self._real_view
+        var = Real(name, causality=causality, variability=variability,
+                   description=description, start=start if causality == _IN else None,
+                   getter=lambda: array()[ref], setter=lambda v: array().__setitem__(ref, v))
+        self.register_variable(var, nested=False)
+        self.units[ref] = unit
+        self.vr[name] = ref
+        return ref
+
+    def _real_view(self) -> np.ndarray:
+        return self._real
+
+    def _string_port(self, name, causality, description, start="") -> int:
+        ref = len(self.vars)
+        self._strings[ref] = start
+        strings = self._strings
+        var = String(name, causality=causality, variability=_DISCRETE, description=description,
+                     start=start if causality == _IN else None,
+                     getter=lambda: strings[ref], setter=lambda v: strings.__setitem__(ref, v))
+        self.register_variable(var, nested=False)
+        self.vr[name] = ref
+        return ref
+
+    def _integer_port(self, name, causality, description, start=0) -> int:
+        ref = len(self.vars)
+        self._integers[ref] = start
+        ints = self._integers
+        var = Integer(name, causality=causality, variability=_DISCRETE, description=description,
+                      start=start if causality == _IN else None,
+                      getter=lambda: ints[ref], setter=lambda v: ints.__setitem__(ref, int(v)))
+        self.register_variable(var, nested=False)
+        self.vr[name] = ref
+        return ref
+
+    def get_real(self, vrs):
+        return self._real[list(vrs)].tolist()
+
+    def set_real(self, vrs, values):
+        self._real[list(vrs)] = values
+
+    def value(self, name: str) -> float:
+        return float(self._real[self.vr[name]])
+
+    def set_value(self, name: str, value: float) -> None:
+        self._real[self.vr[name]] = value
+
+    def values(self, names) -> np.ndarray:
+        return self._real[[self.vr[n] for n in names]]
+
+
+class _EnvironmentConsumer(_PortSlave):
+    """A model that consumes the environment's ports: constants, depth, K wave components,
+    and current and wind at query points whose positions it sends (position feedback)."""
+
+    def _consumer_ports(self, components: int, flow_points: tuple[str, ...]) -> None:
+        for name, unit, text in ports.CONSTANTS + (ports.DEPTH,):
+            self._real_port(name, _IN, unit, f"received: {text}", start=0.0,
+                            variability=_DISCRETE)
+        self._integer_port("wave_count", _IN, "received: number of wave components sent")
+        for k in range(1, components + 1):
+            for field, unit, text in ports.WAVE_FIELDS:
+                self._real_port(ports.wave_name(k, field), _IN, unit,
+                                f"received: wave component {k}, {text}", variability=_DISCRETE)
+        for point in flow_points:
+            for axis in ports.AXES:
+                self._real_port(f"{point}.{axis}", _OUT, "m",
+                                f"position where this model asks for {point.split('_')[0]}, "
+                                f"world {axis}")
+            for axis in ports.AXES:
+                self._real_port(f"{point}.current_{axis}", _IN, "m/s",
+                                f"received: current velocity at {point}, world {axis}")
+                self._real_port(f"{point}.wind_{axis}", _IN, "m/s",
+                                f"received: wind velocity at {point}, world {axis}")
+        self._string_port("environment_fingerprint_used", _OUT,
+                          "fingerprint of the environment content received and used "
+                          "(level 0 and 3 ports)")
+        self.components = components
+        self._received = None
+
+    def _received_content(self) -> tuple:
+        k_sent = self._integers[self.vr["wave_count"]]
+        k = min(self.components, k_sent)
+        fields = {f: self.values([ports.wave_name(i, f) for i in range(1, k + 1)])
+                  for f, _u, _t in ports.WAVE_FIELDS}
+        constants = self.values([c[0] for c in ports.CONSTANTS])
+        return constants, self.value("water_depth"), fields
+
+    def received_environment(self, flow):
+        """An Environment of what the ports carry now (constants, depth, components), with a
+        uniform current and steady wind (``flow``: current and wind (3,) each, m/s), which
+        the step loop updates from the ports. Its port fingerprint is the one used."""
+        from seamujoco.environment import Environment
+        from seamujoco.environment.current import CurrentField
+        from seamujoco.environment.environment import Constants
+        from seamujoco.environment.waves import WaveComponents
+        from seamujoco.environment.wind import WindField
+
+        constants, depth, w = self._received_content()
+        self._received = (constants.copy(), depth, {f: v.copy() for f, v in w.items()})
+        current, wind = flow
+        env = Environment(
+            Constants(*constants.tolist()),
+            CurrentField("uniform", speed=float(math.hypot(current[0], current[1])),
+                         direction=float(math.atan2(current[1], current[0])),
+                         water_depth=depth),
+            WindField(speed=float(math.hypot(wind[0], wind[1])),
+                      direction=float(math.atan2(wind[1], wind[0])), profile="uniform"),
+            WaveComponents(w["amplitude"], w["omega"], w["direction"], w["phase"],
+                           np.zeros_like(w["omega"]), w["wavenumber"]),
+            depth, self.config.get("stretching", "wheeler"))
+        self._strings[self.vr["environment_fingerprint_used"]] = ports.port_fingerprint(
+            constants, depth, w["amplitude"], w["omega"], w["wavenumber"], w["direction"],
+            w["phase"])
+        return env
+
+    def check_received(self) -> None:
+        """The content received must stay the content used: else the fingerprint says so."""
+        constants, depth, w = self._received_content()
+        used_c, used_depth, used_w = self._received
+        same = (np.array_equal(constants, used_c) and depth == used_depth
+                and all(np.array_equal(w[f], used_w[f]) for f in w))
+        if not same:
+            self._strings[self.vr["environment_fingerprint_used"]] = "changed during the run"
+
+    def flow(self, point: str) -> tuple[np.ndarray, np.ndarray]:
+        return (self.values([f"{point}.current_{a}" for a in ports.AXES]),
+                self.values([f"{point}.wind_{a}" for a in ports.AXES]))
+
+
+class EnvironmentSlave(_PortSlave):
+    """The shared environment: the realisation in resources/environment.json on ports."""
+
+    description = "seamujoco shared sea environment (SEACo levels 0-3)"
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        from seamujoco.environment import Environment
+
+        env = Environment.from_json((Path(self.resources) / "environment.json").read_text())
+        self.points = int(self.config["points"])
+        count = min(int(self.config.get("components", len(env.waves))), len(env.waves))
+        self.env = env if count == len(env.waves) else env.truncate(count)
+        c, w = self.env.constants, self.env.waves
+        for (name, unit, text), value in zip(ports.CONSTANTS,
+                                             (c.g, c.rho_water, c.rho_air, c.nu_water),
+                                             strict=True):
+            self._real_port(name, _OUT, unit, text, value, _DISCRETE)
+        self._real_port(ports.DEPTH[0], _OUT, ports.DEPTH[1], ports.DEPTH[2],
+                        self.env.water_depth, _DISCRETE)
+        self._integer_port("wave_count", _OUT, "number of wave components sent", count)
+        self._integers[self.vr["wave_count"]] = count
+        arrays = {"amplitude": w.amplitude, "omega": w.omega, "wavenumber": w.wavenumber,
+                  "direction": w.direction, "phase": w.phase}
+        for k in range(1, count + 1):
+            for field, unit, text in ports.WAVE_FIELDS:
+                self._real_port(ports.wave_name(k, field), _OUT, unit,
+                                f"wave component {k} (by descending amplitude): {text}",
+                                float(arrays[field][k - 1]), _DISCRETE)
+        self._inputs = []
+        self._outputs = []
+        for p in range(1, self.points + 1):
+            self._inputs.append([self._real_port(ports.point_name(p, a), _IN, "m",
+                                                 f"query point {p}, world {a}")
+                                 for a in ports.AXES])
+            self._outputs.append([self._real_port(ports.point_name(p, f), _OUT, unit,
+                                                  f"{text} at query point {p}")
+                                  for f, unit, text in ports.POINT_OUTPUTS])
+        self._inputs = np.array(self._inputs, dtype=np.int64).reshape(self.points, 3)
+        self._outputs = np.array(self._outputs, dtype=np.int64).reshape(self.points, 7)
+        self._string_port("fingerprint", _OUT, "fingerprint of the content on the level 0 "
+                          "and 3 ports (what every consumer must report)")
+        self._strings[self.vr["fingerprint"]] = ports.environment_port_fingerprint(self.env)
+        self._string_port("environment_fingerprint", _OUT,
+                          "fingerprint of the whole realisation (as seamujoco run records)")
+        self._strings[self.vr["environment_fingerprint"]] = self.env.fingerprint()
+        self.time = 0.0
+        self._evaluate(0.0)
+
+    def _evaluate(self, t: float) -> None:
+        points = self._real[self._inputs]
+        env = self.env
+        out = np.empty((self.points, 7))
+        out[:, 0:3] = env.current_velocity(points)
+        out[:, 3:6] = env.wind_velocity(points, t)
+        out[:, 6] = np.ravel(env.elevation(points[:, 0], points[:, 1], t))
+        self._real[self._outputs] = out
+
+    def setup_experiment(self, start_time, stop_time, tolerance):
+        self.time = float(start_time)
+
+    def exit_initialization_mode(self):
+        self._evaluate(self.time)
+
+    def do_step(self, current_time, step_size):
+        self.time = current_time + step_size
+        self._evaluate(self.time)
+        return True
+
+
+_MOTION = (("x", "m", "position of the vessel's reference point O, world x"),
+           ("y", "m", "position of O, world y"), ("z", "m", "position of O, world z"),
+           ("qw", "1", "orientation quaternion, w"), ("qx", "1", "orientation quaternion, x"),
+           ("qy", "1", "orientation quaternion, y"), ("qz", "1", "orientation quaternion, z"),
+           ("u", "m/s", "velocity of O, world x"), ("v", "m/s", "velocity of O, world y"),
+           ("w", "m/s", "velocity of O, world z"),
+           ("p", "rad/s", "angular velocity, world x"), ("q", "rad/s", "angular velocity, world y"),
+           ("r", "rad/s", "angular velocity, world z"),
+           ("ax", "m/s2", "acceleration of O, world x"), ("ay", "m/s2", "acceleration of O, y"),
+           ("az", "m/s2", "acceleration of O, world z"),
+           ("alpha_x", "rad/s2", "angular acceleration, world x"),
+           ("alpha_y", "rad/s2", "angular acceleration, world y"),
+           ("alpha_z", "rad/s2", "angular acceleration, world z"))
+MOTION = tuple(f"vessel.{n}" for n, _u, _t in _MOTION)
+CRANE_LOAD = tuple(f"crane_load.{n}" for n in ("fx", "fy", "fz", "mx", "my", "mz"))
+_CRANE_LOAD_TEXT = ("force of the lifting equipment on the vessel at the crane base, world x",
+                    "... world y", "... world z", "moment about the crane base, world x",
+                    "... world y", "... world z")
+
+
+def _scenario(resources) -> object:
+    from seamujoco.scenario.schema import Scenario
+
+    return Scenario.model_validate(json.loads((Path(resources) / "scenario.json").read_text()))
+
+
+class VesselSlave(_EnvironmentConsumer):
+    """The vessel: hull in MuJoCo with Cummins' radiation, restoring, first-order excitation
+    from the received components, wind and current loads from the flow at its two query
+    points, and its DP (reference model, wave filter, PID, allocation) inside. Input: the
+    lifting equipment's load at the crane base. Outputs: O's motion and the crane base's."""
+
+    description = "seamujoco vessel with DP (hull, radiation, excitation; SEACo level 3)"
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self._consumer_ports(int(self.config["components"]), ("hull_current", "hull_wind"))
+        for name, (_n, unit, text) in zip(MOTION, _MOTION, strict=True):
+            self._real_port(name, _OUT, unit, text)
+        for axis in ports.AXES:
+            self._real_port(f"crane_base.{axis}", _OUT, "m", f"crane base position, world {axis}")
+        for axis in ports.AXES:
+            self._real_port(f"crane_base.v{axis}", _OUT, "m/s",
+                            f"crane base velocity, world {axis}")
+        for name, text in zip(CRANE_LOAD, _CRANE_LOAD_TEXT, strict=True):
+            self._real_port(name, _IN, "N" if ".f" in name else "N.m", text)
+        for name, unit, text in (("dp.north_estimated", "m", "DP wave filter: north"),
+                                 ("dp.east_estimated", "m", "DP wave filter: east"),
+                                 ("dp.heading_estimated", "rad", "DP wave filter: heading"),
+                                 ("dp.surge_force", "N", "DP command: surge force"),
+                                 ("dp.sway_force", "N", "DP command: sway force"),
+                                 ("dp.yaw_moment", "N.m", "DP command: yaw moment")):
+            self._real_port(name, _OUT, unit, text)
+        self.sim = None
+        self.time = 0.0
+        self._initial_outputs()
+
+    def _initial_outputs(self) -> None:
+        """Before the model is built (at the first step): O at rest at its initial position
+        and heading on the calm waterline, and the query points."""
+        sc = _scenario(self.resources)
+        x0, y0 = sc.vessel.initial_position_m
+        half = 0.5 * sc.vessel.initial_heading_rad
+        for name, value in zip(MOTION[:7], (x0, y0, 0.0, math.cos(half), 0.0, 0.0,
+                                            math.sin(half)), strict=True):
+            self.set_value(name, value)
+        self._points = {"hull_current": (x0, y0, -0.5 * self.config["draft"]),
+                        "hull_wind": (x0, y0, self.config["wind_height"])}
+        for point, xyz in self._points.items():
+            for axis, value in zip(ports.AXES, xyz, strict=True):
+                self.set_value(f"{point}.{axis}", value)
+
+    def setup_experiment(self, start_time, stop_time, tolerance):
+        self.time = float(start_time)
+
+    def _build(self) -> None:
+        """At the first step: the inputs hold what the master passed on at initialisation."""
+        from seamujoco.cosim.split import vessel_alone
+
+        sc = _scenario(self.resources)
+        env = self.received_environment(self.flow("hull_current"))
+        self.sim, self.dp = vessel_alone(sc, env)
+        self._base = self.sim.handles.sites[sc.crane.base_point]
+        self._k = 0
+
+    def do_step(self, current_time, step_size):
+        if self.sim is None:
+            self._build()
+        sim = self.sim
+        self.check_received()
+        sim.loads.set_flow(self.flow("hull_current")[0], self.flow("hull_wind")[1])
+        load = self.values(CRANE_LOAD)
+        base = sim.data.site_xpos[self._base]
+        moment = load[3:] + np.cross(base - sim.position(), load[:3])
+        sim.external[:3], sim.external[3:] = load[:3], moment
+        steps = round(step_size / sim.model.opt.timestep)
+        for _ in range(steps):
+            self.dp.step(self._k)
+            self._k += 1
+        self.time = current_time + step_size
+        self._publish()
+        return True
+
+    def _publish(self) -> None:
+        import mujoco
+
+        sim = self.sim
+        m, d = sim.model, sim.data
+        mujoco.mj_forward(m, d)  # derived quantities of the new state, accelerations included
+        h = sim.handles
+        pos = d.qpos[h.qpos:h.qpos + 3]
+        quat = d.qpos[h.qpos + 3:h.qpos + 7]
+        vel, acc = np.zeros(6), np.zeros(6)
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, h.body, vel, 0)
+        mujoco.mj_objectAcceleration(m, d, mujoco.mjtObj.mjOBJ_BODY, h.body, acc, 0)
+        motion = np.concatenate([pos, quat, vel[3:], vel[:3], acc[3:], acc[:3]])
+        self._real[[self.vr[n] for n in MOTION]] = motion
+        base_vel = np.zeros(6)
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, self._base, base_vel, 0)
+        for i, axis in enumerate(ports.AXES):
+            self.set_value(f"crane_base.{axis}", d.site_xpos[self._base][i])
+            self.set_value(f"crane_base.v{axis}", base_vel[3 + i])
+        for point, (_x, _y, z) in self._points.items():  # the query points follow the hull
+            self.set_value(f"{point}.x", pos[0])
+            self.set_value(f"{point}.y", pos[1])
+            self.set_value(f"{point}.z", z)
+        c = self.dp.controller
+        if c.records:
+            r = c.records[-1]
+            for name, value in zip(("dp.north_estimated", "dp.east_estimated",
+                                    "dp.heading_estimated", "dp.surge_force", "dp.sway_force",
+                                    "dp.yaw_moment"), (*r.eta_hat, *r.tau_command), strict=True):
+                self.set_value(name, value)
+
+
+_LIFT_OUTPUTS = (("wire_tension", "N", "wire tension at the crane tip"),
+                 ("payload.x", "m", "payload centre of gravity, world x"),
+                 ("payload.y", "m", "payload centre of gravity, world y"),
+                 ("payload.z", "m", "payload centre of gravity, world z"),
+                 ("payload.vx", "m/s", "payload velocity, world x"),
+                 ("payload.vy", "m/s", "payload velocity, world y"),
+                 ("payload.vz", "m/s", "payload velocity, world z"),
+                 ("payload.depth", "m", "payload centre depth below the local surface"),
+                 ("payload.submerged_fraction", "1", "submerged fraction of the payload"),
+                 ("payload.buoyancy", "N", "buoyancy of the payload"),
+                 ("payload.wave_force_x", "N", "wave force on the payload, world x"),
+                 ("payload.wave_force_y", "N", "wave force on the payload, world y"),
+                 ("payload.wave_force_z", "N", "wave force on the payload, world z"),
+                 ("payload.slamming", "N", "slamming force on the payload"),
+                 ("crane_tip.x", "m", "crane tip, world x"),
+                 ("crane_tip.y", "m", "crane tip, world y"),
+                 ("crane_tip.z", "m", "crane tip, world z"),
+                 ("wire_length", "m", "wire paid out"))
+
+
+class LiftSlave(_EnvironmentConsumer):
+    """The lifting equipment (the model ``seamujoco run`` builds), its vessel body driven by
+    the vessel's motion received on the ``vessel.*`` ports; its schedule (winch, slew, luff)
+    from the scenario. Outputs the load on the vessel at the crane base and the lift's
+    channels; asks for current and wind at the payload."""
+
+    description = "seamujoco lifting equipment: crane, winch, wire, slings, payload (level 3)"
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self._consumer_ports(int(self.config["components"]), ("payload_flow",))
+        for name, (_n, unit, text) in zip(MOTION, _MOTION, strict=True):
+            self._real_port(name, _IN, unit, f"received: {text}",
+                            start=1.0 if name == "vessel.qw" else 0.0)
+        for name, text in zip(CRANE_LOAD, _CRANE_LOAD_TEXT, strict=True):
+            self._real_port(name, _OUT, "N" if ".f" in name else "N.m", text)
+        for name, unit, text in _LIFT_OUTPUTS:
+            self._real_port(name, _OUT, unit, text)
+        self.time = 0.0
+        self.lift = None
+
+    def setup_experiment(self, start_time, stop_time, tolerance):
+        self.time = float(start_time)
+
+    def do_step(self, current_time, step_size):
+        if self.lift is None:  # at the first step, with the inputs passed on at initialisation
+            from seamujoco.cosim.split import DrivenLift
+
+            self.lift = DrivenLift(_scenario(self.resources),
+                                   self.received_environment(self.flow("payload_flow")))
+            self.lift.follow(self.values(MOTION), 0.0)
+        self.check_received()
+        lift = self.lift
+        lift.loads.set_flow(*self.flow("payload_flow"))
+        lift.advance(self.values(MOTION), step_size)
+        self.time = current_time + step_size
+        self._publish()
+        return True
+
+    def _publish(self) -> None:
+        out = self.lift.outputs()
+        for name, _unit, _text in _LIFT_OUTPUTS:
+            self.set_value(name, out[name])
+        self._real[[self.vr[n] for n in CRANE_LOAD]] = self.lift.crane_load()
+        for axis in ports.AXES:
+            self.set_value(f"payload_flow.{axis}", out[f"payload.{axis}"])
