@@ -14,7 +14,7 @@ $(BIN)/python:
 
 install: $(BIN)/python gl
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	$(BIN)/python -m pip install --quiet -e '.[dev,cosim]'
 
 # OSMesa, the off-screen OpenGL of the renders (Debian package libosmesa6)
 gl:

@@ -1,4 +1,4 @@
-"""seamujoco: offshore crane lifts through the splash zone (run, study, render, sea, hull).
+"""seamujoco: offshore crane lifts through the splash zone (run, study, render, sea, hull, fmu, cosim).
 
 Bad input ends with one line on stderr and exit code 2; no traceback.
 """
@@ -258,6 +258,44 @@ def _cmd_study(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_fmu(args: argparse.Namespace) -> int:
+    from seamujoco.cosim import build
+    from seamujoco.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    if args.fmu_command == "system":
+        path = build.system(scenario, Path(args.out))
+        print(f"environment.fmu, vessel.fmu, lift.fmu and {path.name} -> {args.out}")
+        return 0
+    if args.fmu_command == "environment":
+        path = build.environment_fmu(scenario, Path(args.out), points=args.points,
+                                     components=args.components)
+    else:
+        from seamujoco.environment import Environment
+
+        count = len(Environment.realise(scenario).waves)
+        maker = build.vessel_fmu if args.fmu_command == "vessel" else build.lift_fmu
+        path = maker(scenario, Path(args.out), args.components if args.components is not None
+                     else count)
+    print(f"written {path} (and its OspModelDescription.xml)")
+    return 0
+
+
+def _cmd_cosim(args: argparse.Namespace) -> int:
+    from seamujoco.cosim.run import run_structure
+
+    s = run_structure(Path(args.system), Path(args.out), step=args.step, duration=args.duration)
+    models = ", ".join(f"{n} level {m['level']}" for n, m in s["models"].items()
+                       if m["level"] is not None)
+    print(f"{s['status']}: {s['simulated_s']:.1f} s co-simulated at {s['communication_step_s']} s "
+          f"steps in {s['cpu_s']:.1f} CPU s -> {args.out}")
+    print(f"  co-simulation level {s['cosimulation_level']['level']} "
+          f"({s['cosimulation_level']['level_name']}): {models}")
+    if s["failure"]:
+        print(f"  {_failure_line(s['status'], s['failure'])}", file=sys.stderr)
+    return 0 if s["status"] == "completed" else 1
+
+
 def _seed(text: str) -> int:
     try:
         value = int(text)
@@ -306,6 +344,33 @@ def build_parser() -> argparse.ArgumentParser:
     rend.add_argument("--out", required=True, help="MP4 file to write")
     _add_render_options(rend)
     rend.set_defaults(func=_cmd_render)
+
+    fmu = sub.add_parser("fmu", help="FMI 2.0 co-simulation FMUs of a scenario's models")
+    fmu_sub = fmu.add_subparsers(dest="fmu_command", required=True, parser_class=_Parser)
+    for name, text in (("environment", "the shared environment (realisation inside)"),
+                       ("vessel", "the vessel with its DP"),
+                       ("lift", "the crane, winch, wire, slings and payload")):
+        one = fmu_sub.add_parser(name, help=text)
+        one.add_argument("scenario", help="scenario file (TOML)")
+        one.add_argument("--out", required=True, help="the .fmu file to write")
+        if name == "environment":
+            one.add_argument("--points", type=int, default=1, help="query points (default 1)")
+        one.add_argument("--components", type=int, help="wave components on the ports "
+                         "(default: all the scenario realises, the most energetic first)")
+        one.set_defaults(func=_cmd_fmu)
+    fsys = fmu_sub.add_parser("system", help="all FMUs and an OspSystemStructure.xml")
+    fsys.add_argument("scenario", help="scenario file (TOML)")
+    fsys.add_argument("--out", required=True, help="folder to write")
+    fsys.set_defaults(func=_cmd_fmu)
+
+    cosim = sub.add_parser("cosim", help="run an OSP system structure in OSP cosim")
+    cosim.add_argument("system", help="folder with OspSystemStructure.xml and the FMUs")
+    cosim.add_argument("--out", required=True, help="run folder: one CSV per FMU, summary.json")
+    cosim.add_argument("--step", type=float, help="communication step, s (default: the "
+                       "structure's, 0.01)")
+    cosim.add_argument("--duration", type=float, help="simulated time, s (default: the "
+                       "scenario's)")
+    cosim.set_defaults(func=_cmd_cosim)
 
     hull = sub.add_parser("hull", help="the vessel's hydrodynamic database")
     hull_sub = hull.add_subparsers(dest="hull_command", required=True, parser_class=_Parser)

@@ -201,13 +201,14 @@ def _write_atomic(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
-def write_csv(path: Path, table: dict[str, np.ndarray]) -> None:
-    """Columns in order, floats as %.10g (deterministic text for byte-identical reruns)."""
+def write_csv(path: Path, table: dict[str, np.ndarray], digits: int = 10) -> None:
+    """Columns in order, floats with ``digits`` significant digits (deterministic text for
+    byte-identical reruns; 17 keeps every bit)."""
     names = list(table)
     columns = [np.asarray(table[n], float) for n in names]
     lines = [",".join(names)]
     for row in zip(*columns, strict=True):
-        lines.append(",".join(f"{v:.10g}" for v in row))
+        lines.append(",".join(f"{v:.{digits}g}" for v in row))
     _write_atomic(path, "\n".join(lines) + "\n")
 
 

@@ -43,11 +43,16 @@ def _pythonfmu():
 
 
 def _loader(model: str) -> str:
+    # pythonfmu's runtime executes this text again on every instantiation, with __file__
+    # that of the first one loaded in the process (whose folder may be gone): read the
+    # path file only when seamujoco is not importable yet
     slave = _SLAVES[model]
     return (f'"""Loads seamujoco\'s {slave} as the FMU\'s slave class."""\n'
             "import sys\nfrom pathlib import Path\n\n"
-            "for _p in (Path(__file__).parent / 'python_path.txt').read_text().splitlines():\n"
-            "    if _p and _p not in sys.path:\n        sys.path.append(_p)\n\n"
+            "try:\n    import seamujoco.cosim.slaves\n"
+            "except ImportError:\n"
+            "    for _p in (Path(__file__).parent / 'python_path.txt').read_text().split():\n"
+            "        if _p not in sys.path:\n            sys.path.append(_p)\n\n"
             f"from seamujoco.cosim.slaves import {slave}\n\n\n"
             f"class {model}({slave}):\n    pass\n")
 

@@ -144,7 +144,7 @@ def detect_levels(structure: Structure) -> dict:
             continue  # not in the sea environment (a controller)
         level = 0
         for var in received:
-            if var.startswith("wave_"):
+            if var.startswith("wave_") and "." in var:  # a component, not wave_count
                 level = max(level, 3)
             elif var.startswith("point_") and var.split(".")[1].startswith(("current", "wind")):
                 point = var.split(".")[0]
@@ -234,7 +234,7 @@ def run_structure(folder: Path, out: Path, step: float | None = None,
         if rows[name]:
             values = np.array(rows[name])
             write_csv(out / f"{name}.csv", {"time_s": values[:, 0], **{
-                v.name: values[:, i + 1] for i, v in enumerate(variables)}})
+                v.name: values[:, i + 1] for i, v in enumerate(variables)}}, digits=17)
     env = levels["environment"]
     shared = fingerprints.get(env, {}).get("fingerprint")
     mismatched = [name for name, f in fingerprints.items()

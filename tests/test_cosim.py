@@ -1,0 +1,251 @@
+"""The shared environment and seamujoco's models as FMUs in an FMI co-simulation (issue 12):
+FMUs valid for fmpy, the environment FMU's outputs equal the Python Environment's through
+fmpy and through OSP cosim (libcosimpy), the paper's wave-zone case co-simulated against the
+monolithic run, level detection, the refusal of two environments, a consumer fed another
+realisation caught, bad input one line and exit code 2."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+fmpy = pytest.importorskip("fmpy")
+pytest.importorskip("libcosimpy")
+pytest.importorskip("pythonfmu")
+
+import seamujoco  # noqa: E402
+from fmpy.fmi2 import FMU2Slave  # noqa: E402
+from fmpy.validation import validate_fmu  # noqa: E402
+from seamujoco import Environment, load_scenario  # noqa: E402
+from seamujoco.cli import main  # noqa: E402
+from seamujoco.cosim import build, ports  # noqa: E402
+from seamujoco.cosim.run import detect_levels, read_structure  # noqa: E402
+from seamujoco.errors import InputError  # noqa: E402
+from seamujoco.outputs import read_csv  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+QUICK = ROOT / "scenarios" / "quick.toml"
+WAVEZONE = ROOT / "scenarios" / "paper_wavezone_hs1_tp7.toml"
+
+
+def run_structure(folder: Path, out: Path, duration: float | None = None) -> dict:
+    """``seamujoco cosim`` in a process of its own (pythonfmu's runtime keeps the loaders
+    of the FMUs it instantiated: a second OSP execution of the same FMUs in one process
+    does not find their classes)."""
+    extra = [] if duration is None else ["--duration", str(duration)]
+    done = subprocess.run([sys.executable, "-m", "seamujoco", "cosim", str(folder), "--out",
+                           str(out), *extra], capture_output=True, text=True, timeout=900)
+    assert done.returncode in (0, 1), done.stderr[-2000:]
+    return json.loads((out / "summary.json").read_text())
+
+
+@pytest.fixture(scope="module")
+def quick_system(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("system")
+    build.system(load_scenario(QUICK), folder)
+    return folder
+
+
+def test_every_fmu_passes_fmpy_validation(quick_system):
+    for name in ("environment", "vessel", "lift"):
+        fmu = quick_system / f"{name}.fmu"
+        assert validate_fmu(str(fmu)) == [], name
+        md = fmpy.read_model_description(str(fmu))
+        reals = [v for v in md.modelVariables if v.type == "Real"]
+        assert all(v.unit and v.description for v in reals), name
+        assert (quick_system / f"{md.modelName}_OspModelDescription.xml").is_file()
+
+
+def _slave(fmu: Path, name: str):
+    md = fmpy.read_model_description(str(fmu))
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=fmpy.extract(str(fmu)),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+    return slave, {v.name: v.valueReference for v in md.modelVariables}
+
+
+def test_environment_fmu_in_fmpy_equals_the_python_environment(tmp_path):
+    sc = load_scenario(QUICK)
+    env = Environment.realise(sc)
+    fmu = build.environment_fmu(sc, tmp_path / "environment.fmu", points=2)
+    slave, vr = _slave(fmu, "env")
+    slave.instantiate()
+    slave.setupExperiment(startTime=0.0)
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+    c, w = env.constants, env.waves
+    got = slave.getReal([vr[n] for n, _u, _t in ports.CONSTANTS] + [vr["water_depth"]])
+    np.testing.assert_array_equal(got, [c.g, c.rho_water, c.rho_air, c.nu_water, env.water_depth])
+    assert slave.getInteger([vr["wave_count"]]) == [len(w)]
+    for field, values in (("amplitude", w.amplitude), ("omega", w.omega),
+                          ("wavenumber", w.wavenumber), ("direction", w.direction),
+                          ("phase", w.phase)):
+        got = slave.getReal([vr[ports.wave_name(k, field)] for k in range(1, len(w) + 1)])
+        np.testing.assert_array_equal(got, values)
+    assert np.all(np.diff(w.amplitude) <= 0)  # the k first are the k most energetic
+    assert slave.getString([vr["fingerprint"]])[0].decode() == \
+        ports.environment_port_fingerprint(env)
+    assert slave.getString([vr["environment_fingerprint"]])[0].decode() == env.fingerprint()
+    t, h = 0.0, 0.05
+    for i in range(40):  # points that move: one along x at the surface, one diving
+        p1, p2 = (2.0 * i, -1.0, 0.0), (5.0, 0.5 * i, -0.3 * i)
+        slave.setReal([vr[ports.point_name(p, a)] for p in (1, 2) for a in ports.AXES],
+                      [*p1, *p2])
+        slave.doStep(t, h)
+        t += h
+        points = np.array([p1, p2])
+        expected = np.column_stack([env.current_velocity(points), env.wind_velocity(points, t),
+                                    np.ravel(env.elevation(points[:, 0], points[:, 1], t))])
+        got = np.array([slave.getReal([vr[ports.point_name(p, f)] for f, _u, _t
+                                       in ports.POINT_OUTPUTS]) for p in (1, 2)])
+        np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12)
+    slave.terminate()
+    slave.freeInstance()
+
+
+def test_environment_fmu_in_osp_cosim_equals_the_python_environment(tmp_path):
+    """Alone in a system structure with its query point given as initial values: OSP
+    cosim's outputs over 2 s equal the Environment's at every step."""
+    sc = load_scenario(QUICK)
+    env = Environment.realise(sc)
+    build.environment_fmu(sc, tmp_path / "environment.fmu", points=1)
+    point = (3.0, -2.0, -1.5)
+    build.write_structure(tmp_path / "OspSystemStructure.xml", {"env": "environment.fmu"}, [],
+                          0.01, initial_values={"env": dict(zip(
+                              [ports.point_name(1, a) for a in ports.AXES], point, strict=True))})
+    (tmp_path / "system.json").write_text(json.dumps({"duration_s": 2.0}))
+    summary = run_structure(tmp_path, tmp_path / "run")
+    assert summary["status"] == "completed"
+    out = read_csv(tmp_path / "run" / "env.csv")
+    t = out["time_s"]
+    pts = np.array([point])
+    np.testing.assert_allclose(out["point_1.elevation"],
+                               [env.elevation(3.0, -2.0, ti).item() for ti in t], rtol=0,
+                               atol=1e-12)
+    np.testing.assert_allclose(out["point_1.wind_x"],
+                               [env.wind_velocity(pts, ti)[0, 0] for ti in t], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(out["point_1.current_y"], env.current_velocity(pts)[0, 1],
+                               atol=1e-12)
+    np.testing.assert_array_equal(out["wave_3.omega"], env.waves.omega[2])
+    assert summary["port_fingerprint"] == ports.environment_port_fingerprint(env)
+
+
+@pytest.mark.slow
+def test_the_wave_zone_case_co_simulated_matches_the_monolithic_run(tmp_path):
+    """The paper's 120 s wave-zone case in OSP cosim at 0.01 s against seamujoco run: wire
+    tension mean within 2 %, its standard deviation within 10 %, heave within 10 %
+    (after the first 20 s); every model level 3 with the environment's fingerprint."""
+    sc = load_scenario(WAVEZONE)
+    mono = seamujoco.run(sc, tmp_path / "mono", plots=False)
+    assert mono.status == "completed"
+    build.system(sc, tmp_path / "system")
+    summary = run_structure(tmp_path / "system", tmp_path / "cosim")
+    assert summary["status"] == "completed", summary["failure"]
+    assert summary["cosimulation_level"]["level"] == 3
+    assert {m["fingerprint_used"] for m in summary["models"].values()} == \
+        {summary["port_fingerprint"]}
+    assert summary["environment_fingerprint"] == mono.summary["environment_fingerprint"]
+    crane, vessel = mono.tables["crane"], mono.tables["vessel"]
+    lift, hull = (read_csv(tmp_path / "cosim" / f"{n}.csv") for n in ("lift", "vessel"))
+    keep_m, keep_c = crane["time_s"] > 20.0, lift["time_s"] > 20.0
+    t_m, t_c = crane["wire_tension_N"][keep_m], lift["wire_tension"][keep_c]
+    assert t_c.mean() == pytest.approx(t_m.mean(), rel=0.02)
+    assert t_c.std() == pytest.approx(t_m.std(), rel=0.10)
+    # heave of O (co-simulation) and of the centre of gravity (run): the same rigid heave
+    # up to the roll and pitch lever of the CoG, far below the 10 % asked
+    assert hull["vessel.z"][keep_c].std() == pytest.approx(
+        vessel["cog_z_m"][vessel["time_s"] > 20.0].std(), rel=0.10)
+
+
+def _consumer_structure(folder: Path, connections, envs=("environment",)) -> None:
+    sims = {e: "environment.fmu" for e in envs} | {"vessel": "vessel.fmu"}
+    build.write_structure(folder / "OspSystemStructure.xml", sims, connections, 0.01)
+
+
+@pytest.mark.parametrize("level", [0, 1, 2, 3])
+def test_levels_are_detected_from_the_connections(quick_system, tmp_path, level):
+    for name in ("environment.fmu", "vessel.fmu"):
+        (tmp_path / name).write_bytes((quick_system / name).read_bytes())
+    all_ports = build.environment_connections("environment", "vessel", 2, {1: "hull_current"})
+    keep = [c for c in all_ports if c[1] in {n for n, _u, _t in ports.CONSTANTS}]
+    if level >= 1:
+        keep += [c for c in all_ports if c[0] == "environment" and ".current_" in c[1]]
+    if level >= 2:
+        keep += [c for c in all_ports if c[0] == "vessel"]
+    if level == 3:
+        keep += [c for c in all_ports if c[1].startswith("wave_")]
+    _consumer_structure(tmp_path, keep)
+    found = detect_levels(read_structure(tmp_path))
+    assert found["models"]["vessel"]["level"] == level
+    assert found["cosimulation_level"]["level"] == level
+
+
+def test_two_environments_are_refused(quick_system, tmp_path, capsys):
+    for name in ("environment.fmu", "vessel.fmu"):
+        (tmp_path / name).write_bytes((quick_system / name).read_bytes())
+    _consumer_structure(tmp_path, build.environment_connections("sea_a", "vessel", 1, {}),
+                        envs=("sea_a", "sea_b"))
+    with pytest.raises(InputError, match="only one is permissible"):
+        detect_levels(read_structure(tmp_path))
+    assert main(["cosim", str(tmp_path), "--out", str(tmp_path / "run")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "sea_a" in err
+
+
+def test_a_consumer_fed_another_realisation_fails_the_run(quick_system, tmp_path):
+    """The lift's wave inputs given the values of another seed's realisation (not
+    connected to the environment): its fingerprint differs, the run fails naming it."""
+    for name in ("environment.fmu", "vessel.fmu", "lift.fmu"):
+        (tmp_path / name).write_bytes((quick_system / name).read_bytes())
+    structure = (quick_system / "OspSystemStructure.xml").read_text()
+    other = Environment.realise(load_scenario(QUICK), seed=8)
+    w = other.waves
+    values = {}
+    for k in range(1, len(w) + 1):
+        for field, array in (("amplitude", w.amplitude), ("omega", w.omega),
+                             ("wavenumber", w.wavenumber), ("direction", w.direction),
+                             ("phase", w.phase)):
+            values[ports.wave_name(k, field)] = float(array[k - 1])
+    sc = load_scenario(QUICK)
+    count = len(Environment.realise(sc).waves)
+    lift_env = [c for c in build.environment_connections("environment", "lift", count,
+                                                         {3: "payload_flow"})
+                if not c[1].startswith("wave_")]
+    from seamujoco.cosim.slaves import CRANE_LOAD, MOTION
+
+    connections = (build.environment_connections("environment", "vessel", count,
+                                                 {1: "hull_current", 2: "hull_wind"})
+                   + lift_env + [("vessel", n, "lift", n) for n in MOTION]
+                   + [("lift", n, "vessel", n) for n in CRANE_LOAD])
+    build.write_structure(tmp_path / "OspSystemStructure.xml",
+                          {"environment": "environment.fmu", "vessel": "vessel.fmu",
+                           "lift": "lift.fmu"}, connections, 0.01,
+                          integer_connections=[("environment", "wave_count", c, "wave_count")
+                                               for c in ("vessel", "lift")],
+                          initial_values={"lift": values})
+    assert "VariableConnection" in structure
+    summary = run_structure(tmp_path, tmp_path / "run", duration=0.2)
+    assert summary["status"] == "failed"
+    assert summary["failure"]["models"] == ["lift"]
+    assert summary["models"]["lift"]["level"] == 2  # no wave component connected
+    assert summary["models"]["vessel"]["fingerprint_used"] == summary["port_fingerprint"]
+
+
+@pytest.mark.parametrize("case", ["missing fmu", "unknown port", "step"])
+def test_bad_cosim_input_is_one_line_exit_2(quick_system, tmp_path, capsys, case):
+    for name in ("environment.fmu", "vessel.fmu", "lift.fmu", "system.json"):
+        (tmp_path / name).write_bytes((quick_system / name).read_bytes())
+    text = (quick_system / "OspSystemStructure.xml").read_text()
+    args = []
+    if case == "missing fmu":
+        (tmp_path / "lift.fmu").unlink()
+    elif case == "unknown port":
+        text = text.replace('name="wave_1.amplitude"', 'name="wave_1.amplitud"', 1)
+    else:
+        args = ["--step", "0.03"]  # 20 s is no whole number of 0.03 s steps
+    (tmp_path / "OspSystemStructure.xml").write_text(text)
+    assert main(["cosim", str(tmp_path), "--out", str(tmp_path / "run"), *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "Traceback" not in err, err
