@@ -16,9 +16,10 @@ fmpy = pytest.importorskip("fmpy")
 pytest.importorskip("libcosimpy")
 pytest.importorskip("pythonfmu")
 
-import seamujoco  # noqa: E402
 from fmpy.fmi2 import FMU2Slave  # noqa: E402
 from fmpy.validation import validate_fmu  # noqa: E402
+
+import seamujoco  # noqa: E402
 from seamujoco import Environment, load_scenario  # noqa: E402
 from seamujoco.cli import main  # noqa: E402
 from seamujoco.cosim import build, ports  # noqa: E402

@@ -21,8 +21,8 @@ import tempfile
 import uuid
 import zipfile
 from pathlib import Path
-from xml.etree.ElementTree import Element, SubElement, tostring
 from xml.dom.minidom import parseString
+from xml.etree.ElementTree import Element, SubElement, tostring
 
 from seamujoco.cosim import ports
 from seamujoco.errors import InputError
@@ -279,7 +279,7 @@ def environment_connections(env: str, model: str, count: int,
     """Real connections from the environment to a consumer: constants, depth, ``count``
     wave components, and for each environment point p the consumer's flow port ``points[p]``
     (its position out to the point, the current and wind back)."""
-    out = [(env, n, model, n) for n, _u, _t in ports.CONSTANTS + (ports.DEPTH,)]
+    out = [(env, n, model, n) for n, _u, _t in (*ports.CONSTANTS, ports.DEPTH)]
     for k in range(1, count + 1):
         out += [(env, ports.wave_name(k, f), model, ports.wave_name(k, f))
                 for f, _u, _t in ports.WAVE_FIELDS]

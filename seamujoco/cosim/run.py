@@ -180,8 +180,8 @@ def run_structure(folder: Path, out: Path, step: float | None = None,
     out.mkdir(parents=True, exist_ok=True)
     (out / "summary.json").unlink(missing_ok=True)
     try:
-        from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
         from libcosimpy.CosimExecution import CosimExecution
+        from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
         from libcosimpy.CosimObserver import CosimObserver
     except ImportError:
         raise InputError("seamujoco cosim: needs the cosim extra (pip install "
@@ -226,9 +226,9 @@ def run_structure(folder: Path, out: Path, step: float | None = None,
                 value = observer.last_string_values(index[name], [var.reference])[0]
                 fingerprints.setdefault(name, {})[var_name] = (
                     value.decode() if isinstance(value, bytes) else str(value))
-    from seamujoco.outputs import write_csv
-
     import numpy as np
+
+    from seamujoco.outputs import write_csv
 
     for name, variables in logged.items():
         if rows[name]:

@@ -105,7 +105,7 @@ class _EnvironmentConsumer(_PortSlave):
     and current and wind at query points whose positions it sends (position feedback)."""
 
     def _consumer_ports(self, components: int, flow_points: tuple[str, ...]) -> None:
-        for name, unit, text in ports.CONSTANTS + (ports.DEPTH,):
+        for name, unit, text in (*ports.CONSTANTS, ports.DEPTH):
             self._real_port(name, _IN, unit, f"received: {text}", start=0.0,
                             variability=_DISCRETE)
         self._integer_port("wave_count", _IN, "received: number of wave components sent")
