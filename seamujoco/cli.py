@@ -273,10 +273,9 @@ def _cmd_fmu(args: argparse.Namespace) -> int:
     else:
         from seamujoco.environment import Environment
 
-        count = len(Environment.realise(scenario).waves)
-        maker = build.vessel_fmu if args.fmu_command == "vessel" else build.lift_fmu
-        path = maker(scenario, Path(args.out), args.components if args.components is not None
-                     else count)
+        count = (len(Environment.realise(scenario).waves) if args.components is None
+                 else args.components)
+        path = build.consumer_fmu(args.fmu_command, scenario, Path(args.out), count)
     print(f"written {path} (and its OspModelDescription.xml)")
     return 0
 

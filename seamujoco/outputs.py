@@ -84,10 +84,9 @@ class Recorder:
                 tau).all(axis=1)
             if "vessel" in out:
                 keep &= h["time"] <= out["vessel"]["time_s"][-1] + 1e-9
-            h = {**h, "time": h["time"][keep]}
             eta, hat, tau, sp = eta[keep], hat[keep], tau[keep], sp[keep]
             out["dp"] = {
-                "time_s": h["time"],
+                "time_s": h["time"][keep],
                 "north_measured_m": eta[:, 0], "east_measured_m": eta[:, 1],
                 "heading_measured_deg": np.degrees(eta[:, 2]),
                 "north_set_m": sp[:, 0], "east_set_m": sp[:, 1],

@@ -213,7 +213,7 @@ def test_a_consumer_fed_another_realisation_fails_the_run(quick_system, tmp_path
     count = len(Environment.realise(sc).waves)
     lift_env = [c for c in build.environment_connections("environment", "lift", count,
                                                          {3: "payload_flow"})
-                if not c[1].startswith("wave_")]
+                if not (c[1].startswith("wave_") and "." in c[1])]  # wave_count stays
     from seamujoco.cosim.slaves import CRANE_LOAD, MOTION
 
     connections = (build.environment_connections("environment", "vessel", count,
@@ -223,8 +223,6 @@ def test_a_consumer_fed_another_realisation_fails_the_run(quick_system, tmp_path
     build.write_structure(tmp_path / "OspSystemStructure.xml",
                           {"environment": "environment.fmu", "vessel": "vessel.fmu",
                            "lift": "lift.fmu"}, connections, 0.01,
-                          integer_connections=[("environment", "wave_count", c, "wave_count")
-                                               for c in ("vessel", "lift")],
                           initial_values={"lift": values})
     assert "VariableConnection" in structure
     summary = run_structure(tmp_path, tmp_path / "run", duration=0.2)

@@ -197,12 +197,14 @@ def _scenario_text(sc) -> str:
     return json.dumps(to_input_dict(sc), indent=1, allow_nan=False)
 
 
-def environment_fmu(sc, out: Path, points: int = 1, components: int | None = None) -> Path:
+def environment_fmu(sc, out: Path, points: int = 1, components: int | None = None,
+                    env=None) -> Path:
+    """The environment FMU of a scenario (``env``: its realisation, when already made)."""
     from seamujoco.environment import Environment
 
     if points < 1 or points > 1000:
         raise InputError(f"--points = {points}: must be between 1 and 1000")
-    env = Environment.realise(sc)
+    env = Environment.realise(sc) if env is None else env
     count = len(env.waves) if components is None else components
     if not 0 <= count <= len(env.waves):
         raise InputError(f"--components = {components}: must be between 0 and the "
@@ -222,13 +224,10 @@ def _consumer_config(sc, components: int) -> dict:
             "wind_height": wind.height_m if wind.height_m is not None else 0.5 * freeboard}
 
 
-def vessel_fmu(sc, out: Path, components: int) -> Path:
-    return build_fmu("vessel", out, _consumer_config(sc, components),
-                     {"scenario.json": _scenario_text(sc)})
-
-
-def lift_fmu(sc, out: Path, components: int) -> Path:
-    return build_fmu("lift", out, _consumer_config(sc, components),
+def consumer_fmu(kind: str, sc, out: Path, components: int) -> Path:
+    """The FMU of a model that consumes the environment ("vessel" or "lift"), carrying the
+    scenario as run and taking ``components`` wave components."""
+    return build_fmu(kind, out, _consumer_config(sc, components),
                      {"scenario.json": _scenario_text(sc)})
 
 
@@ -248,10 +247,11 @@ def system(sc, folder: Path, step: float = 0.01) -> Path:
     if folder.exists() and not folder.is_dir():
         raise InputError(f"--out {folder}: is a file, not a folder")
     folder.mkdir(parents=True, exist_ok=True)
-    count = len(Environment.realise(sc).waves)
-    environment_fmu(sc, folder / "environment.fmu", points=len(SYSTEM_POINTS))
-    vessel_fmu(sc, folder / "vessel.fmu", count)
-    lift_fmu(sc, folder / "lift.fmu", count)
+    env = Environment.realise(sc)
+    count = len(env.waves)
+    environment_fmu(sc, folder / "environment.fmu", points=len(SYSTEM_POINTS), env=env)
+    for kind in ("vessel", "lift"):
+        consumer_fmu(kind, sc, folder / f"{kind}.fmu", count)
     connections = environment_connections("environment", "vessel", count,
                                           {p: f for p, (m, f) in SYSTEM_POINTS.items()
                                            if m == "vessel"})
@@ -264,22 +264,20 @@ def system(sc, folder: Path, step: float = 0.01) -> Path:
     connections += [("lift", n, "vessel", n) for n in CRANE_LOAD]
     write_structure(folder / "OspSystemStructure.xml",
                     {"environment": "environment.fmu", "vessel": "vessel.fmu",
-                     "lift": "lift.fmu"}, connections, step,
-                    integer_connections=[("environment", "wave_count", c, "wave_count")
-                                         for c in ("vessel", "lift")],
-                    string_connections=[])
+                     "lift": "lift.fmu"}, connections, step)
     (folder / "system.json").write_text(json.dumps(
         {"duration_s": sc.duration_s, "step_s": step, "title": sc.title,
-         "environment_fingerprint": Environment.realise(sc).fingerprint()}, indent=1))
+         "environment_fingerprint": env.fingerprint()}, indent=1))
     return folder / "OspSystemStructure.xml"
 
 
 def environment_connections(env: str, model: str, count: int,
                             points: dict[int, str]) -> list[tuple[str, str, str, str]]:
-    """Real connections from the environment to a consumer: constants, depth, ``count``
-    wave components, and for each environment point p the consumer's flow port ``points[p]``
-    (its position out to the point, the current and wind back)."""
+    """Connections from the environment to a consumer: constants, depth, the component
+    count, ``count`` wave components, and for each environment point p the consumer's flow
+    port ``points[p]`` (its position out to the point, the current and wind back)."""
     out = [(env, n, model, n) for n, _u, _t in (*ports.CONSTANTS, ports.DEPTH)]
+    out.append((env, "wave_count", model, "wave_count"))
     for k in range(1, count + 1):
         out += [(env, ports.wave_name(k, f), model, ports.wave_name(k, f))
                 for f, _u, _t in ports.WAVE_FIELDS]
@@ -291,10 +289,10 @@ def environment_connections(env: str, model: str, count: int,
 
 
 def write_structure(path: Path, simulators: dict[str, str], connections, step: float,
-                    integer_connections=(), string_connections=(),
                     initial_values: dict | None = None) -> None:
-    """OspSystemStructure.xml: simulators (name -> FMU file relative to the folder), Real
-    connections (source, variable, target, variable), the base step."""
+    """OspSystemStructure.xml: simulators (name -> FMU file relative to the folder), the
+    connections (source, variable, target, variable; of any type), Real initial values
+    (simulator -> variable -> value), the base step."""
     ns = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
     root = Element("OspSystemStructure", {"xmlns": ns, "version": "0.1"})
     SubElement(root, "StartTime").text = "0.0"
@@ -310,13 +308,10 @@ def write_structure(path: Path, simulators: dict[str, str], connections, step: f
                 iv = SubElement(node, "InitialValue", {"variable": var})
                 SubElement(iv, "Real", {"value": repr(float(value))})
     conns = SubElement(root, "Connections")
-    for kind, items in (("VariableConnection", connections),
-                        ("VariableConnection", integer_connections),
-                        ("VariableConnection", string_connections)):
-        for a, va, b, vb in items:
-            c = SubElement(conns, kind)
-            SubElement(c, "Variable", {"simulator": a, "name": va})
-            SubElement(c, "Variable", {"simulator": b, "name": vb})
+    for a, va, b, vb in connections:
+        c = SubElement(conns, "VariableConnection")
+        SubElement(c, "Variable", {"simulator": a, "name": va})
+        SubElement(c, "Variable", {"simulator": b, "name": vb})
     Path(path).write_bytes(parseString(tostring(root, "UTF-8")).toprettyxml(encoding="UTF-8"))
 
 

@@ -25,6 +25,8 @@ import json
 
 import numpy as np
 
+from seamujoco.environment.environment import canonical
+
 CONSTANTS = (("g", "m/s2", "acceleration of gravity"),
              ("rho_water", "kg/m3", "density of sea water"),
              ("rho_air", "kg/m3", "density of air"),
@@ -62,24 +64,26 @@ def point_name(p: int, field: str) -> str:
 
 def port_content(constants, water_depth: float, amplitude, omega, wavenumber, direction,
                  phase) -> dict:
-    """What the level 0 and level 3 ports carry, as exact text (float.hex): constants (4,),
-    depth, and the K components' arrays (K,)."""
-    def exact(values):
-        return [float(v).hex() for v in np.asarray(values, float).ravel()]
+    """What the level 0 and level 3 ports carry: constants (4,), depth, and the K
+    components' arrays (K,)."""
+    def listed(values):
+        return np.asarray(values, float).ravel().tolist()
 
-    return {"constants": exact(constants), "water_depth": float(water_depth).hex(),
-            "waves": {"amplitude": exact(amplitude), "omega": exact(omega),
-                      "wavenumber": exact(wavenumber), "direction": exact(direction),
-                      "phase": exact(phase)}}
+    return {"constants": listed(constants), "water_depth": float(water_depth),
+            "waves": {"amplitude": listed(amplitude), "omega": listed(omega),
+                      "wavenumber": listed(wavenumber), "direction": listed(direction),
+                      "phase": listed(phase)}}
 
 
 def port_fingerprint(constants, water_depth: float, amplitude, omega, wavenumber, direction,
                      phase) -> str:
-    """SHA-256 (hex) of :func:`port_content`: the environment FMU sends it, and every
+    """SHA-256 (hex) of :func:`port_content`, its floats written exactly as the
+    environment's own fingerprint writes them: the environment FMU sends it, and every
     consumer computes it from the values it received and used; any difference in a bit of
     a constant or a component changes it."""
-    text = json.dumps(port_content(constants, water_depth, amplitude, omega, wavenumber,
-                                   direction, phase), sort_keys=True, separators=(",", ":"))
+    content = port_content(constants, water_depth, amplitude, omega, wavenumber, direction,
+                           phase)
+    text = json.dumps(canonical(content), separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
 
 

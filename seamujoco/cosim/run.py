@@ -196,6 +196,7 @@ def run_structure(folder: Path, out: Path, step: float | None = None,
              for name in structure.simulators}
     logged = {name: [v for v in vars_.values() if v.causality == "output" and v.kind == "Real"]
               for name, vars_ in structure.variables.items()}
+    logged_refs = {name: [v.reference for v in variables] for name, variables in logged.items()}
     rows: dict[str, list[list[float]]] = {name: [] for name in structure.simulators}
     steps = round(duration / step)
     from seamujoco.outputs import progress_bar
@@ -210,8 +211,7 @@ def run_structure(folder: Path, out: Path, step: float | None = None,
                                              "time_s": k * step}
                 break
             t = (k + 1) * step
-            for name, variables in logged.items():
-                refs = [v.reference for v in variables]
+            for name, refs in logged_refs.items():
                 values = observer.last_real_values(index[name], refs) if refs else []
                 rows[name].append([t, *values])
             bar.advance_to(t)

@@ -25,6 +25,7 @@ from seamujoco.cosim import ports
 
 _OUT, _IN = Fmi2Causality.output, Fmi2Causality.input
 _DISCRETE, _CONTINUOUS = Fmi2Variability.discrete, Fmi2Variability.continuous
+_CONSTANT_NAMES = tuple(c[0] for c in ports.CONSTANTS)
 
 
 class _PortSlave(Fmi2Slave):
@@ -41,26 +42,24 @@ class _PortSlave(Fmi2Slave):
         self._strings: dict[int, str] = {}
         self._integers: dict[int, int] = {}
         self.vr: dict[str, int] = {}
+        self._refs: dict[tuple[str, ...], np.ndarray] = {}
         self.config = json.loads((Path(self.resources) / "cosim.json").read_text())
 
     # ---- registration --------------------------------------------------------------------
     def _real_port(self, name, causality, unit, description, start=0.0,
                    variability=_CONTINUOUS) -> int:
         ref = len(self.vars)
-        if ref >= self._real.size:
+        if ref >= self._real.size:  # grown in blocks while the ports are registered
             self._real = np.concatenate([self._real, np.zeros(max(64, ref + 1))])
         self._real[ref] = start
-        array = self._real_view
         var = Real(name, causality=causality, variability=variability,
                    description=description, start=start if causality == _IN else None,
-                   getter=lambda: array()[ref], setter=lambda v: array().__setitem__(ref, v))
+                   getter=lambda: self._real[ref],
+                   setter=lambda v: self._real.__setitem__(ref, v))
         self.register_variable(var, nested=False)
         self.units[ref] = unit
         self.vr[name] = ref
         return ref
-
-    def _real_view(self) -> np.ndarray:
-        return self._real
 
     def _string_port(self, name, causality, description, start="") -> int:
         ref = len(self.vars)
@@ -90,14 +89,24 @@ class _PortSlave(Fmi2Slave):
     def set_real(self, vrs, values):
         self._real[list(vrs)] = values
 
+    def refs(self, names: tuple[str, ...]) -> np.ndarray:
+        """The value references of ``names`` (a tuple), looked up once."""
+        found = self._refs.get(names)
+        if found is None:
+            found = self._refs[names] = np.array([self.vr[n] for n in names], dtype=np.int64)
+        return found
+
     def value(self, name: str) -> float:
         return float(self._real[self.vr[name]])
 
     def set_value(self, name: str, value: float) -> None:
         self._real[self.vr[name]] = value
 
-    def values(self, names) -> np.ndarray:
-        return self._real[[self.vr[n] for n in names]]
+    def values(self, names: tuple[str, ...]) -> np.ndarray:
+        return self._real[self.refs(names)]
+
+    def set_values(self, names: tuple[str, ...], values) -> None:
+        self._real[self.refs(names)] = values
 
 
 class _EnvironmentConsumer(_PortSlave):
@@ -128,13 +137,15 @@ class _EnvironmentConsumer(_PortSlave):
                           "(level 0 and 3 ports)")
         self.components = components
         self._received = None
+        self._wave_names = {f: tuple(ports.wave_name(k, f) for k in range(1, components + 1))
+                            for f, _u, _t in ports.WAVE_FIELDS}
+        self._flow_names = {p: tuple(tuple(f"{p}.{q}_{a}" for a in ports.AXES)
+                                     for q in ("current", "wind")) for p in flow_points}
 
     def _received_content(self) -> tuple:
-        k_sent = self._integers[self.vr["wave_count"]]
-        k = min(self.components, k_sent)
-        fields = {f: self.values([ports.wave_name(i, f) for i in range(1, k + 1)])
-                  for f, _u, _t in ports.WAVE_FIELDS}
-        constants = self.values([c[0] for c in ports.CONSTANTS])
+        k = min(self.components, self._integers[self.vr["wave_count"]])
+        fields = {f: self.values(names)[:k] for f, names in self._wave_names.items()}
+        constants = self.values(_CONSTANT_NAMES)
         return constants, self.value("water_depth"), fields
 
     def received_environment(self, flow):
@@ -175,8 +186,9 @@ class _EnvironmentConsumer(_PortSlave):
             self._strings[self.vr["environment_fingerprint_used"]] = "changed during the run"
 
     def flow(self, point: str) -> tuple[np.ndarray, np.ndarray]:
-        return (self.values([f"{point}.current_{a}" for a in ports.AXES]),
-                self.values([f"{point}.wind_{a}" for a in ports.AXES]))
+        """Current and wind (3,) each, m/s, received for a query point."""
+        current, wind = self._flow_names[point]
+        return self.values(current), self.values(wind)
 
 
 class EnvironmentSlave(_PortSlave):
@@ -339,7 +351,9 @@ class VesselSlave(_EnvironmentConsumer):
             self._build()
         sim = self.sim
         self.check_received()
-        sim.loads.set_flow(self.flow("hull_current")[0], self.flow("hull_wind")[1])
+        current, _ = self.flow("hull_current")
+        _, wind = self.flow("hull_wind")
+        sim.loads.set_flow(current, wind)
         load = self.values(CRANE_LOAD)
         base = sim.data.site_xpos[self._base]
         moment = load[3:] + np.cross(base - sim.position(), load[:3])
@@ -365,7 +379,7 @@ class VesselSlave(_EnvironmentConsumer):
         mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, h.body, vel, 0)
         mujoco.mj_objectAcceleration(m, d, mujoco.mjtObj.mjOBJ_BODY, h.body, acc, 0)
         motion = np.concatenate([pos, quat, vel[3:], vel[:3], acc[3:], acc[:3]])
-        self._real[[self.vr[n] for n in MOTION]] = motion
+        self.set_values(MOTION, motion)
         base_vel = np.zeros(6)
         mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, self._base, base_vel, 0)
         for i, axis in enumerate(ports.AXES):
@@ -447,6 +461,6 @@ class LiftSlave(_EnvironmentConsumer):
         out = self.lift.outputs()
         for name, _unit, _text in _LIFT_OUTPUTS:
             self.set_value(name, out[name])
-        self._real[[self.vr[n] for n in CRANE_LOAD]] = self.lift.crane_load()
+        self.set_values(CRANE_LOAD, self.lift.crane_load())
         for axis in ports.AXES:
             self.set_value(f"payload_flow.{axis}", out[f"payload.{axis}"])

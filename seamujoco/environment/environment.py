@@ -58,13 +58,13 @@ class ModelDeclaration:
     fingerprint: str
 
 
-def _canonical(value: Any) -> Any:
+def canonical(value: Any) -> Any:
     """JSON-ready value whose floats are written exactly (float.hex), so that the hash does
     not depend on how a platform prints decimals."""
     if isinstance(value, dict):
-        return {k: _canonical(v) for k, v in sorted(value.items())}
+        return {k: canonical(v) for k, v in sorted(value.items())}
     if isinstance(value, (list, tuple, np.ndarray)):
-        return [_canonical(v) for v in value]
+        return [canonical(v) for v in value]
     if isinstance(value, (bool, np.bool_)) or value is None or isinstance(value, str):
         return value if not isinstance(value, np.bool_) else bool(value)
     if isinstance(value, (int, np.integer)):
@@ -236,7 +236,7 @@ class Environment:
         """SHA-256 (hex) of the canonical content: the same realisation gives the same hash
         in any process on any machine; any change of content changes it."""
         if self._fingerprint is None:
-            text = json.dumps(_canonical(self.content()), separators=(",", ":"))
+            text = json.dumps(canonical(self.content()), separators=(",", ":"))
             object.__setattr__(self, "_fingerprint", hashlib.sha256(text.encode()).hexdigest())
         return self._fingerprint
 

@@ -288,6 +288,11 @@ _RESETTING_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWAR
                        mujoco.mjtWarning.mjWARN_BADQACC)
 
 
+def _was_reset(d) -> bool:
+    """Whether MuJoCo has reset the state for a non-finite position, velocity or acceleration."""
+    return any(d.warning[w].number for w in _RESETTING_WARNINGS)
+
+
 def _divergence(m, d, time_s: float, log: _WarningLog, channel: str | None = None,
                 step_start: float | None = None) -> dict:
     """The failure of a run whose state or loads became non-finite at ``time_s``: MuJoCo's
@@ -408,7 +413,7 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
             if (k + 1) % record_every == 0:
                 bad = recorder.record()
                 # a reset in the very first step leaves the time at dt as usual: the count
-                if bad is not None or any(d.warning[w].number for w in _RESETTING_WARNINGS):
+                if bad is not None or _was_reset(d):
                     status, failure = "unstable", _divergence(m, d, d.time, log, bad)
                     break
                 bar.advance_to(d.time)
@@ -416,8 +421,8 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
             if driver.stop:
                 break
         if failure is None:
-            if any(d.warning[w].number for w in _RESETTING_WARNINGS) or not (
-                    math.isfinite(d.qpos.sum()) and math.isfinite(d.qvel.sum())):
+            if _was_reset(d) or not (math.isfinite(d.qpos.sum())
+                                     and math.isfinite(d.qvel.sum())):
                 status, failure = "unstable", _divergence(m, d, d.time, log)
                 done -= 1
             else:
