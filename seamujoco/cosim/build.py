@@ -45,7 +45,10 @@ def _pythonfmu():
 def _loader(model: str) -> str:
     # pythonfmu's runtime executes this text again on every instantiation, with __file__
     # that of the first one loaded in the process (whose folder may be gone): read the
-    # path file only when seamujoco is not importable yet
+    # path file only when seamujoco is not importable yet. Each execution also releases a
+    # reference to this module's dict that it never took (pythonfmu 0.7's findClass
+    # decrements the borrowed PyModule_GetDict): hold() takes one for it, else the dict is
+    # freed under the module and the process crashes when garbage is collected
     slave = _SLAVES[model]
     return (f'"""Loads seamujoco\'s {slave} as the FMU\'s slave class."""\n'
             "import sys\nfrom pathlib import Path\n\n"
@@ -53,7 +56,8 @@ def _loader(model: str) -> str:
             "except ImportError:\n"
             "    for _p in (Path(__file__).parent / 'python_path.txt').read_text().split():\n"
             "        if _p not in sys.path:\n            sys.path.append(_p)\n\n"
-            f"from seamujoco.cosim.slaves import {slave}\n\n\n"
+            f"from seamujoco.cosim.slaves import {slave}, hold\n\n"
+            "hold(globals())\n\n\n"
             f"class {model}({slave}):\n    pass\n")
 
 

@@ -28,6 +28,16 @@ _DISCRETE, _CONTINUOUS = Fmi2Variability.discrete, Fmi2Variability.continuous
 _CONSTANT_NAMES = tuple(c[0] for c in ports.CONSTANTS)
 
 
+_HELD: list[dict] = []
+
+
+def hold(namespace: dict) -> None:
+    """Keep a reference to an FMU loader's module dict for each time pythonfmu's runtime
+    executes the loader (see seamujoco.cosim.build._loader): its findClass releases one
+    reference to that dict it does not own."""
+    _HELD.append(namespace)
+
+
 class _PortSlave(Fmi2Slave):
     """Real ports kept in one array indexed by value reference (get/set in one call), with
     a unit per port for the model description."""
