@@ -194,7 +194,7 @@ def invalidate(out_dir: Path) -> None:
         plot.unlink()
 
 
-def _write_atomic(path: Path, text: str) -> None:
+def write_atomic(path: Path, text: str) -> None:
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(text)
     os.replace(tmp, path)
@@ -208,7 +208,7 @@ def write_csv(path: Path, table: dict[str, np.ndarray], digits: int = 10) -> Non
     lines = [",".join(names)]
     for row in zip(*columns, strict=True):
         lines.append(",".join(f"{v:.{digits}g}" for v in row))
-    _write_atomic(path, "\n".join(lines) + "\n")
+    write_atomic(path, "\n".join(lines) + "\n")
 
 
 def read_csv(path: Path) -> dict[str, np.ndarray]:
@@ -221,17 +221,17 @@ def read_csv(path: Path) -> dict[str, np.ndarray]:
 
 def write(out_dir: Path, env, tables, summary_: dict, replay: dict, scenario: dict,
           plots: bool = True) -> None:
-    _write_atomic(out_dir / "scenario.json", json.dumps(scenario, indent=2, default=str) + "\n")
+    write_atomic(out_dir / "scenario.json", json.dumps(scenario, indent=2, default=str) + "\n")
     for name, table in tables.items():
         write_csv(out_dir / f"{name}.csv", table)
-    _write_atomic(out_dir / "environment.json", env.to_json())
+    write_atomic(out_dir / "environment.json", env.to_json())
     tmp = out_dir / "replay.npz.tmp.npz"
     np.savez_compressed(tmp, **replay)
     os.replace(tmp, out_dir / "replay.npz")
     if plots and tables.get("payload"):
         plot_run(out_dir / "plots", tables, summary_.get("title", ""))
         plot_sea(env, out_dir / "plots" / "sea.png", summary_.get("title", ""))
-    _write_atomic(out_dir / "summary.json", json.dumps(summary_, indent=2) + "\n")
+    write_atomic(out_dir / "summary.json", json.dumps(summary_, indent=2) + "\n")
 
 
 def _pyplot():

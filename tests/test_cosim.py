@@ -33,9 +33,7 @@ WAVEZONE = ROOT / "scenarios" / "paper_wavezone_hs1_tp7.toml"
 
 
 def run_structure(folder: Path, out: Path, duration: float | None = None) -> dict:
-    """``seamujoco cosim`` in a process of its own (pythonfmu's runtime keeps the loaders
-    of the FMUs it instantiated: a second OSP execution of the same FMUs in one process
-    does not find their classes)."""
+    """``seamujoco cosim`` as a user runs it, in a process of its own; its summary."""
     extra = [] if duration is None else ["--duration", str(duration)]
     done = subprocess.run([sys.executable, "-m", "seamujoco", "cosim", str(folder), "--out",
                            str(out), *extra], capture_output=True, text=True, timeout=900)
@@ -228,6 +226,7 @@ def test_a_consumer_fed_another_realisation_fails_the_run(quick_system, tmp_path
     summary = run_structure(tmp_path, tmp_path / "run", duration=0.2)
     assert summary["status"] == "failed"
     assert summary["failure"]["models"] == ["lift"]
+    assert summary["simulated_s"] == pytest.approx(0.2)  # every step ran; the check failed it
     assert summary["models"]["lift"]["level"] == 2  # no wave component connected
     assert summary["models"]["vessel"]["fingerprint_used"] == summary["port_fingerprint"]
 

@@ -178,7 +178,11 @@ def run_structure(folder: Path, out: Path, step: float | None = None,
     if out.exists() and not out.is_dir():
         raise InputError(f"--out {out}: is a file, not a folder")
     out.mkdir(parents=True, exist_ok=True)
+    # the folder of an earlier run: its summary first, then its CSVs (seamujoco.outputs
+    # .invalidate does the same for a run folder)
     (out / "summary.json").unlink(missing_ok=True)
+    for old_table in out.glob("*.csv"):
+        old_table.unlink()
     try:
         from libcosimpy.CosimExecution import CosimExecution
         from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
@@ -204,13 +208,15 @@ def run_structure(folder: Path, out: Path, step: float | None = None,
     bar = progress_bar(duration, progress)
     cpu0, wall0 = time.process_time(), time.perf_counter()
     status, failure = "completed", None
+    done = 0  # communication steps completed
     try:
         for k in range(steps):  # (execution.start() would run on in a thread of its own)
             if not execution.step():
                 status, failure = "failed", {"reason": "an FMU's step failed",
                                              "time_s": k * step}
                 break
-            t = (k + 1) * step
+            done = k + 1
+            t = done * step
             for name, refs in logged_refs.items():
                 values = observer.last_real_values(index[name], refs) if refs else []
                 rows[name].append([t, *values])
@@ -228,7 +234,7 @@ def run_structure(folder: Path, out: Path, step: float | None = None,
                     value.decode() if isinstance(value, bytes) else str(value))
     import numpy as np
 
-    from seamujoco.outputs import write_csv
+    from seamujoco.outputs import write_atomic, write_csv
 
     for name, variables in logged.items():
         if rows[name]:
@@ -244,8 +250,8 @@ def run_structure(folder: Path, out: Path, step: float | None = None,
         failure = {"reason": "a model used another environment than the shared one",
                    "models": mismatched}
     summary = {
-        "status": status, "failure": failure, "simulated_s": steps * step if status ==
-        "completed" else (failure or {}).get("time_s", 0.0), "communication_step_s": step,
+        "status": status, "failure": failure, "simulated_s": done * step,
+        "communication_step_s": step,
         "cpu_s": cpu, "wall_s": wall, "environment": env,
         "environment_fingerprint": fingerprints.get(env, {}).get("environment_fingerprint"),
         "port_fingerprint": shared,
@@ -256,7 +262,7 @@ def run_structure(folder: Path, out: Path, step: float | None = None,
                    for name in structure.simulators if name != env},
         "cosimulation_level": levels["cosimulation_level"],
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    write_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")  # last
     structure_for_run.unlink(missing_ok=True)
     return summary
 
