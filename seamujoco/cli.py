@@ -269,7 +269,10 @@ def _cmd_fmu(args: argparse.Namespace) -> int:
         return 0
     if args.fmu_command == "environment":
         path = build.environment_fmu(scenario, Path(args.out), points=args.points,
-                                     components=args.components)
+                                     components=args.components, fmi=args.fmi)
+        if args.fmi == 3:
+            print(f"written {path} (FMI 3.0, array ports)")
+            return 0
     else:
         from seamujoco.environment import Environment
 
@@ -344,7 +347,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_render_options(rend)
     rend.set_defaults(func=_cmd_render)
 
-    fmu = sub.add_parser("fmu", help="FMI 2.0 co-simulation FMUs of a scenario's models")
+    fmu = sub.add_parser("fmu", help="FMI co-simulation FMUs of a scenario's models "
+                         "(FMI 2.0; the environment also 3.0)")
     fmu_sub = fmu.add_subparsers(dest="fmu_command", required=True, parser_class=_Parser)
     for name, text in (("environment", "the shared environment (realisation inside)"),
                        ("vessel", "the vessel with its DP"),
@@ -354,6 +358,9 @@ def build_parser() -> argparse.ArgumentParser:
         one.add_argument("--out", required=True, help="the .fmu file to write")
         if name == "environment":
             one.add_argument("--points", type=int, default=1, help="query points (default 1)")
+            one.add_argument("--fmi", type=int, choices=(2, 3), default=2,
+                             help="FMI version: 2 (scalar ports, OSP variable groups; the "
+                             "default) or 3 (array ports)")
         one.add_argument("--components", type=int, help="wave components on the ports "
                          "(default: all the scenario realises, the most energetic first)")
         one.set_defaults(func=_cmd_fmu)

@@ -104,6 +104,67 @@ def test_environment_fmu_in_fmpy_equals_the_python_environment(tmp_path):
     slave.freeInstance()
 
 
+def test_fmi3_environment_fmu_with_array_ports_equals_the_python_environment(tmp_path):
+    """FMI 3.0 (pythonfmu3): valid for fmpy; the components as arrays of K, the query points
+    as a (P, 3) input; through fmpy's FMI 3 slave, points that move give the Environment's
+    flow and elevation to 1e-12, and fmpy's own simulate_fmu sees the same."""
+    pytest.importorskip("pythonfmu3")
+    from fmpy.fmi3 import FMU3Slave
+
+    sc = load_scenario(QUICK)
+    env = Environment.realise(sc)
+    k = len(env.waves)
+    fmu = build.environment_fmu(sc, tmp_path / "environment3.fmu", points=2, fmi=3)
+    assert validate_fmu(str(fmu)) == []
+    md = fmpy.read_model_description(str(fmu))
+    assert md.fmiVersion == "3.0"
+    var = {v.name: v for v in md.modelVariables}
+    assert all(v.unit and v.description for v in md.modelVariables if v.type == "Float64")
+    assert [d.start for d in var["waves.omega"].dimensions] == [k]
+    assert [d.start for d in var["points.position"].dimensions] == [2, 3]
+    assert var["points.position"].causality == "input"
+    vr = {n: v.valueReference for n, v in var.items()}
+    slave = FMU3Slave(guid=md.guid, unzipDirectory=fmpy.extract(str(fmu)),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="env")
+    slave.instantiate()
+    slave.enterInitializationMode(startTime=0.0)
+    slave.exitInitializationMode()
+    c, w = env.constants, env.waves
+    got = slave.getFloat64([vr[n] for n, _u, _t in ports.CONSTANTS] + [vr["water_depth"]])
+    np.testing.assert_array_equal(got, [c.g, c.rho_water, c.rho_air, c.nu_water, env.water_depth])
+    assert slave.getInt32([vr["wave_count"]]) == [k]
+    fields = [f for f, _u, _t in ports.WAVE_FIELDS]
+    got = np.reshape(slave.getFloat64([vr[f"waves.{f}"] for f in fields], nValues=5 * k), (5, k))
+    np.testing.assert_array_equal(got, [getattr(w, f) for f in fields])
+    assert slave.getString([vr["fingerprint"], vr["environment_fingerprint"]]) == [
+        ports.environment_port_fingerprint(env), env.fingerprint()]
+    t, h = 0.0, 0.05
+    flow_refs = [vr["points.current"], vr["points.wind"], vr["points.elevation"]]
+    for i in range(40):
+        points = np.array([(2.0 * i, -1.0, 0.0), (5.0, 0.5 * i, -0.3 * i)])
+        slave.setFloat64([vr["points.position"]], points.ravel().tolist())
+        slave.doStep(t, h)
+        t += h
+        got = np.array(slave.getFloat64(flow_refs, nValues=14))
+        expected = ports.point_flow(env, points, t)
+        np.testing.assert_allclose(got[0:6], expected[:, 0:3].ravel(), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(got[6:12], expected[:, 3:6].ravel(), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(got[12:], expected[:, 6], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(expected[:, 6], np.ravel(
+            env.elevation(points[:, 0], points[:, 1], t)), rtol=0, atol=0)
+    slave.terminate()
+    slave.freeInstance()
+    fixed = np.array([(3.0, -2.0, -1.5), (0.0, 0.0, 0.0)])
+    result = fmpy.simulate_fmu(str(fmu), stop_time=1.0, output_interval=0.1,
+                               start_values={"points.position": fixed.ravel().tolist()},
+                               output=["points.elevation", "waves.phase"])
+    for row in result:
+        np.testing.assert_allclose(row["points.elevation"],
+                                   np.ravel(env.elevation(fixed[:, 0], fixed[:, 1], row["time"])),
+                                   rtol=0, atol=1e-12)
+        np.testing.assert_array_equal(row["waves.phase"], w.phase)
+
+
 def test_environment_fmu_in_osp_cosim_equals_the_python_environment(tmp_path):
     """Alone in a system structure with its query point given as initial values: OSP
     cosim's outputs over 2 s equal the Environment's at every step."""
@@ -231,7 +292,7 @@ def test_a_consumer_fed_another_realisation_fails_the_run(quick_system, tmp_path
     assert summary["models"]["vessel"]["fingerprint_used"] == summary["port_fingerprint"]
 
 
-@pytest.mark.parametrize("case", ["missing fmu", "unknown port", "step"])
+@pytest.mark.parametrize("case", ["missing fmu", "unknown port", "step", "fmi 3"])
 def test_bad_cosim_input_is_one_line_exit_2(quick_system, tmp_path, capsys, case):
     for name in ("environment.fmu", "vessel.fmu", "lift.fmu", "system.json"):
         (tmp_path / name).write_bytes((quick_system / name).read_bytes())
@@ -241,9 +302,13 @@ def test_bad_cosim_input_is_one_line_exit_2(quick_system, tmp_path, capsys, case
         (tmp_path / "lift.fmu").unlink()
     elif case == "unknown port":
         text = text.replace('name="wave_1.amplitude"', 'name="wave_1.amplitud"', 1)
+    elif case == "fmi 3":  # OSP cosim cannot run one (libcosim crashes): refused first
+        build.environment_fmu(load_scenario(QUICK), tmp_path / "environment.fmu", fmi=3)
     else:
         args = ["--step", "0.03"]  # 20 s is no whole number of 0.03 s steps
     (tmp_path / "OspSystemStructure.xml").write_text(text)
     assert main(["cosim", str(tmp_path), "--out", str(tmp_path / "run"), *args]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "Traceback" not in err, err
+    if case == "fmi 3":
+        assert "FMI 3.0 FMU" in err, err

@@ -33,30 +33,41 @@ _SLAVES = {"SeamujocoEnvironment": "EnvironmentSlave", "SeamujocoVessel": "Vesse
            "SeamujocoLift": "LiftSlave"}
 
 
-def _pythonfmu():
+def _runtime(fmi: int) -> Path:
+    """The folder of pythonfmu (FMI 2) or pythonfmu3 (FMI 3)."""
     try:
-        import pythonfmu
+        if fmi == 3:
+            import pythonfmu3 as runtime
+        else:
+            import pythonfmu as runtime
     except ImportError:
         raise InputError("seamujoco fmu: needs the cosim extra (pip install 'seamujoco[cosim]')"
                          ) from None
-    return Path(pythonfmu.__file__).parent
+    return Path(runtime.__file__).parent
 
 
-def _loader(model: str) -> str:
+def _loader(model: str, fmi: int) -> str:
     # pythonfmu's runtime executes this text again on every instantiation, with __file__
     # that of the first one loaded in the process (whose folder may be gone): read the
     # path file only when seamujoco is not importable yet. Each execution also releases a
     # reference to this module's dict that it never took (pythonfmu 0.7's findClass
     # decrements the borrowed PyModule_GetDict): hold() takes one for it, else the dict is
-    # freed under the module and the process crashes when garbage is collected
-    slave = _SLAVES[model]
-    return (f'"""Loads seamujoco\'s {slave} as the FMU\'s slave class."""\n'
+    # freed under the module and the process crashes when garbage is collected.
+    # pythonfmu3 imports the module once and finds the class by a regular expression that
+    # wants Fmi3Slave among the bases written on its line.
+    slave = _SLAVES[model] if fmi == 2 else "EnvironmentSlave3"
+    module = "slaves" if fmi == 2 else "fmi3"
+    head = (f'"""Loads seamujoco\'s {slave} as the FMU\'s slave class."""\n'
             "import sys\nfrom pathlib import Path\n\n"
-            "try:\n    import seamujoco.cosim.slaves\n"
+            f"try:\n    import seamujoco.cosim.{module}\n"
             "except ImportError:\n"
             "    for _p in (Path(__file__).parent / 'python_path.txt').read_text().split():\n"
-            "        if _p not in sys.path:\n            sys.path.append(_p)\n\n"
-            f"from seamujoco.cosim.slaves import {slave}, hold\n\n"
+            "        if _p not in sys.path:\n            sys.path.append(_p)\n\n")
+    if fmi == 3:
+        return (head + "from pythonfmu3 import Fmi3Slave\n\n"
+                f"from seamujoco.cosim.fmi3 import {slave}\n\n\n"
+                f"class {model}({slave}, Fmi3Slave):\n    pass\n")
+    return (head + f"from seamujoco.cosim.slaves import {slave}, hold\n\n"
             "hold(globals())\n\n\n"
             f"class {model}({slave}):\n    pass\n")
 
@@ -157,11 +168,15 @@ def _osp_model_description(slave, path: Path) -> None:
     path.write_bytes(parseString(tostring(root, "UTF-8")).toprettyxml(encoding="UTF-8"))
 
 
-def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str]) -> Path:
+def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str], fmi: int = 2
+              ) -> Path:
     """Write the FMU of ``kind`` ("environment", "vessel", "lift") to ``out`` with
-    ``config`` (cosim.json) and ``payload`` (resource file name -> text); returns it."""
-    runtime = _pythonfmu()
-    model = CLASSES[kind]
+    ``config`` (cosim.json) and ``payload`` (resource file name -> text), for FMI ``fmi``
+    (2, or 3 for the environment); returns it."""
+    runtime = _runtime(fmi)
+    # the loader module is named after the model, and a process that has imported the
+    # FMI 2 one would hand it to pythonfmu3 again: FMI 3 models have names of their own
+    model = CLASSES[kind] + ("3" if fmi == 3 else "")
     out = Path(out)
     if out.suffix != ".fmu":
         raise InputError(f"--out {out}: must name a .fmu file")
@@ -173,25 +188,35 @@ def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str]) -> Pa
         (res / "cosim.json").write_text(json.dumps(config, indent=1, allow_nan=False))
         for name, text in payload.items():
             (res / name).write_text(text)
-        (res / f"{model.lower()}.py").write_text(_loader(model))
+        (res / f"{model.lower()}.py").write_text(_loader(model, fmi))
         (res / "slavemodule.txt").write_text(model.lower())
         (res / "python_path.txt").write_text(_python_path())
-        shutil.copytree(runtime, res / "pythonfmu", ignore=shutil.ignore_patterns(
-            "__pycache__", "resources", "tests"))
-        from seamujoco.cosim import slaves
+        shutil.copytree(runtime, res / runtime.name, ignore=shutil.ignore_patterns(
+            "__pycache__", "resources", "tests", "pythonfmu-export"))
+        if fmi == 3:
+            from seamujoco.cosim import fmi3
 
-        slave = getattr(slaves, _SLAVES[model])(instance_name="description", resources=str(res))
-        description = _model_description(slave, model)
-        binary = runtime / "resources" / "binaries" / "linux64" / "libpythonfmu-export.so"
+            slave = fmi3.EnvironmentSlave3(instance_name="description", resources=str(res))
+            description = fmi3.model_description(slave, model)
+            platform = "x86_64-linux"
+        else:
+            from seamujoco.cosim import slaves
+
+            slave = getattr(slaves, _SLAVES[model])(instance_name="description",
+                                                    resources=str(res))
+            description = _model_description(slave, model)
+            platform = "linux64"
+        binary = next((runtime / "resources" / "binaries" / platform).glob("*.so"))
         tmp_out = out.with_name(out.name + ".part")
         with zipfile.ZipFile(tmp_out, "w", zipfile.ZIP_DEFLATED) as fmu:
             fmu.writestr("modelDescription.xml", description)
-            fmu.write(binary, f"binaries/linux64/{model}.so")
+            fmu.write(binary, f"binaries/{platform}/{model}.so")
             for f in sorted(res.rglob("*")):
                 if f.is_file() and "__pycache__" not in f.parts:
                     fmu.write(f, (Path("resources") / f.relative_to(res)).as_posix())
         tmp_out.replace(out)
-        _osp_model_description(slave, out.with_name(f"{model}_OspModelDescription.xml"))
+        if fmi == 2:  # FMI 3's arrays are the groups
+            _osp_model_description(slave, out.with_name(f"{model}_OspModelDescription.xml"))
     return out
 
 
@@ -202,8 +227,9 @@ def _scenario_text(sc) -> str:
 
 
 def environment_fmu(sc, out: Path, points: int = 1, components: int | None = None,
-                    env=None) -> Path:
-    """The environment FMU of a scenario (``env``: its realisation, when already made)."""
+                    env=None, fmi: int = 2) -> Path:
+    """The environment FMU of a scenario for FMI ``fmi`` (2 or 3) (``env``: its
+    realisation, when already made)."""
     from seamujoco.environment import Environment
 
     if points < 1 or points > 1000:
@@ -213,8 +239,10 @@ def environment_fmu(sc, out: Path, points: int = 1, components: int | None = Non
     if not 0 <= count <= len(env.waves):
         raise InputError(f"--components = {components}: must be between 0 and the "
                          f"{len(env.waves)} components the scenario realises")
+    if fmi not in (2, 3):
+        raise InputError(f"--fmi {fmi}: must be 2 or 3")
     return build_fmu("environment", out, {"points": points, "components": count},
-                     {"environment.json": env.to_json()})
+                     {"environment.json": env.to_json()}, fmi)
 
 
 def _consumer_config(sc, components: int) -> dict:

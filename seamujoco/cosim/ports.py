@@ -94,3 +94,15 @@ def environment_port_fingerprint(env, count: int | None = None) -> str:
     return port_fingerprint((c.g, c.rho_water, c.rho_air, c.nu_water), env.water_depth,
                             w.amplitude[:k], w.omega[:k], w.wavenumber[:k], w.direction[:k],
                             w.phase[:k])
+
+
+def point_flow(env, points, t: float) -> np.ndarray:
+    """What the environment sends for query points ``points`` (P, 3), m, at time ``t``, s:
+    (P, 7) rows of current (3), wind (3), m/s, and the surface elevation above the point, m
+    (the order of POINT_OUTPUTS)."""
+    points = np.asarray(points, float).reshape(-1, 3)
+    out = np.empty((len(points), 7))
+    out[:, 0:3] = env.current_velocity(points)
+    out[:, 3:6] = env.wind_velocity(points, t)
+    out[:, 6] = np.ravel(env.elevation(points[:, 0], points[:, 1], t))
+    return out

@@ -44,6 +44,9 @@ def read_fmu_variables(path: Path) -> dict[str, Variable]:
             root = ElementTree.fromstring(z.read("modelDescription.xml"))
     except (OSError, KeyError, zipfile.BadZipFile, ElementTree.ParseError) as exc:
         raise InputError(f"{path}: not a readable FMU ({exc})") from None
+    if root.get("fmiVersion") != "2.0":  # libcosim crashes on an FMI 3 FMU
+        raise InputError(f"{path}: an FMI {root.get('fmiVersion')} FMU; OSP cosim runs FMI "
+                         "2.0 ones (build it without --fmi 3)")
     out = {}
     for sv in root.iter("ScalarVariable"):
         kind = next((_local(c.tag) for c in sv if _local(c.tag) in

@@ -251,13 +251,7 @@ class EnvironmentSlave(_PortSlave):
         self._evaluate(0.0)
 
     def _evaluate(self, t: float) -> None:
-        points = self._real[self._inputs]
-        env = self.env
-        out = np.empty((self.points, 7))
-        out[:, 0:3] = env.current_velocity(points)
-        out[:, 3:6] = env.wind_velocity(points, t)
-        out[:, 6] = np.ravel(env.elevation(points[:, 0], points[:, 1], t))
-        self._real[self._outputs] = out
+        self._real[self._outputs] = ports.point_flow(self.env, self._real[self._inputs], t)
 
     def setup_experiment(self, start_time, stop_time, tolerance):
         self.time = float(start_time)
