@@ -59,15 +59,17 @@ def test_include_cycle_and_missing_file_are_input_errors(tmp_path):
 
 
 BAD = [
-    ("[sea]\nhs_m = -1.0\ntp_s = 8.0\n", "sea.hs_m = -1.0", "greater than 0"),
-    ("[sea]\nhs_m = 0.0\ntp_s = 8.0\n", "sea.hs_m = 0.0", "greater than 0"),
-    ("[sea]\nhs_m = 1.0\ntp_s = -3.0\n", "sea.tp_s = -3.0", "greater than 0"),
-    ("[sea]\nhs_m = 1.0\ntp_s = 8.0\ngamma = 0.5\n", "sea.gamma = 0.5", "greater than or equal to 1"),
+    ("[sea]\nhs_m = -1.0\ntp_s = 8.0\n", "sea.hs_m = -1.0", "must be within (0, 30]"),
+    ("[sea]\nhs_m = 0.0\ntp_s = 8.0\n", "sea.hs_m = 0.0", "must be within (0, 30]"),
+    ("[sea]\nhs_m = 1.0\ntp_s = -3.0\n", "sea.tp_s = -3.0", "must be within [1, 40]"),
+    ("[sea]\nhs_m = 1.0\ntp_s = 8.0\ngamma = 0.5\n", "sea.gamma = 0.5", "must be within [1, 20]"),
     ("[sea]\nhs_m = 1.0\ntp_s = 8.0\ncomponents = 0\n", "sea.components = 0",
      "must be greater than or equal to 1"),
-    ("[sea]\nhs_m = 1.0\ntp_s = 8.0\nwater_depth_m = 0.0\n", "sea.water_depth_m = 0.0", "greater than 0"),
+    ("[sea]\nhs_m = 1.0\ntp_s = 8.0\nwater_depth_m = 0.0\n", "sea.water_depth_m = 0.0",
+     "must be within [0.5, 12000], or inf"),
     ("[sea]\nhs_m = nan\ntp_s = 8.0\n", "sea.hs_m = nan", "finite"),
-    ("[sea]\nhs_m = 1.0\ntp_s = 8.0\nwater_depth_m = nan\n", "sea.water_depth_m = nan", "greater than 0"),
+    ("[sea]\nhs_m = 1.0\ntp_s = 8.0\nwater_depth_m = nan\n", "sea.water_depth_m = nan",
+     "must be within [0.5, 12000], or inf"),
     ("[sea]\nhs = 1.0\n", "sea.hs", "unknown key"),
     ("[waves]\nhs_m = 1.0\n", "waves", "unknown key"),
     ("[sea]\nhs_m = \"big\"\ntp_s = 8.0\n", "sea.hs_m = 'big'", "valid number"),
@@ -78,9 +80,9 @@ BAD = [
      "required"),
     ("[current]\nprofile = \"power\"\nspeed_m_s = 1.0\n", "current.profile = 'power'",
      "finite sea.water_depth_m"),
-    ("[wind]\nspeed_m_s = -2.0\n", "wind.speed_m_s = -2.0", "greater than or equal to 0"),
+    ("[wind]\nspeed_m_s = -2.0\n", "wind.speed_m_s = -2.0", "must be within [0, 100]"),
     ("seed = -1\n", "seed = -1", "greater than or equal to 0"),
-    ("[constants]\ng = 0\n", "constants.g = 0", "greater than 0"),
+    ("[constants]\ng = 0\n", "constants.g = 0", "must be within [1, 30]"),
     ("[sea\nhs_m = 1\n", "not valid TOML", ""),
 ]
 

@@ -1,8 +1,11 @@
 """Validated, frozen descriptions of a scenario's environment tables.
 
 Scenario files are TOML; this module defines ``[constants]``, ``[sea]``, ``[current]`` and
-``[wind]`` (later parts of the scenario add their own tables). Validation is by pydantic:
-unknown keys, wrong types and out-of-range values are rejected with the key and the rule.
+``[wind]`` (later parts of the scenario add their own tables). Validation is by pydantic, strict:
+unknown keys, wrong types (``true`` is not a number, 2.0 not a count) and values outside the
+key's physical range are rejected with the key and the rule. Every float is finite and has a
+range (``Range``): wide enough for any vessel, crane and sea this tool models, narrow enough
+that 1e308 or 1e-300 never reach the physics.
 
 Angles: fields whose names end in ``_deg`` are read in degrees and stored in radians, once,
 in the attribute of the same name ending ``_rad`` (``direction_deg`` -> ``direction_rad``).
@@ -15,29 +18,66 @@ import math
 from typing import Annotated, Literal
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
+from pydantic_core import PydanticCustomError
 
-Degrees = Annotated[float, Field(allow_inf_nan=False), AfterValidator(math.radians)]
-Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+
+def _number(x: float) -> str:
+    return f"{x:g}".replace("e+0", "e").replace("e+", "e").replace("e-0", "e-")
+
+
+def Range(low: float, high: float, *, above: bool = False):
+    """A finite float within [low, high], or (low, high] with ``above``; the error names
+    the range."""
+    rule = f"must be within {'(' if above else '['}{_number(low)}, {_number(high)}]"
+
+    def check(value: float) -> float:
+        if not (low < value if above else low <= value) or value > high:
+            raise PydanticCustomError("out_of_range", rule)
+        return value
+
+    return Annotated[float, AfterValidator(check)]
+
+
+def Angle(low: float = -360.0, high: float = 360.0, *, above: bool = False):
+    """An angle (or angular rate) in degrees in the file within [low, high] (or (low, high]
+    with ``above``), stored in radians."""
+    return Annotated[Range(low, high, above=above), AfterValidator(math.radians)]
+
+
+def _water_depth(value: float) -> float:
+    if not (value == math.inf or 0.5 <= value <= 1.2e4):
+        raise PydanticCustomError("out_of_range", "must be within [0.5, 12000], or inf for "
+                                  "deep water")
+    return value
+
+
+Degrees = Angle()
+Fraction = Range(0.0, 1.0)
+Coefficient = Range(0.0, 100.0)
+"""A dimensionless load coefficient (drag, added mass, slamming)."""
+Position = Range(-1.0e4, 1.0e4)
+"""A coordinate in a body frame, m."""
+Depth = Range(0.0, 1.2e4)
+"""A depth below the surface or a wire length, m (the deepest ocean is 11 km)."""
 
 
 class _Spec(BaseModel):
     # every float finite unless its field says otherwise (the water depth: inf is deep water)
     model_config = ConfigDict(extra="forbid", frozen=True, validate_by_alias=True,
                               validate_by_name=False, serialize_by_alias=False,
-                              allow_inf_nan=False)
+                              allow_inf_nan=False, strict=True)
 
 
 class ConstantsSpec(_Spec):
     """Specification level 0: the constants every model uses."""
 
-    g: Positive = 9.81
+    g: Range(1.0, 30.0) = 9.81
     """Acceleration of gravity, m/s^2."""
-    rho_water: Positive = 1025.0
+    rho_water: Range(900.0, 1100.0) = 1025.0
     """Density of sea water, kg/m^3."""
-    rho_air: Positive = 1.225
+    rho_air: Range(0.5, 2.0) = 1.225
     """Density of air, kg/m^3."""
-    nu_water: Positive = 1.19e-6
+    nu_water: Range(1.0e-7, 1.0e-4) = 1.19e-6
     """Kinematic viscosity of sea water, m^2/s."""
 
 
@@ -46,32 +86,36 @@ class SeaSpec(_Spec):
 
     spectrum: Literal["jonswap", "pierson_moskowitz", "torsethaugen", "table", "regular",
                       "none"] = "jonswap"
-    hs_m: Positive | None = None
+    hs_m: Range(0.0, 30.0, above=True) | None = None
     """Significant wave height Hs, m (parametric spectra)."""
-    tp_s: Positive | None = None
+    tp_s: Range(1.0, 40.0) | None = None
     """Peak period Tp, s (parametric spectra)."""
-    gamma: Annotated[float, Field(ge=1, allow_inf_nan=False)] | None = None
+    gamma: Range(1.0, 20.0) | None = None
     """JONSWAP peak enhancement; default from DNV-RP-C205's Tp/sqrt(Hs) rule."""
-    wave_height_m: Positive | None = None
+    wave_height_m: Range(0.0, 40.0, above=True) | None = None
     """Regular wave: crest-to-trough height H, m (amplitude H/2)."""
-    wave_period_s: Positive | None = None
+    wave_period_s: Range(0.5, 60.0) | None = None
     """Regular wave: period, s."""
     phase_rad: Degrees = Field(0.0, alias="phase_deg")
     """Regular wave: eps in zeta = H/2 sin(omega t - k.x - eps)."""
-    table_omega_rad_s: list[Positive] | None = None
-    table_density_m2_s_rad: list[NonNegative] | None = None
+    table_omega_rad_s: Annotated[list[Range(0.0, 20.0, above=True)],
+                                 Field(max_length=10000)] | None = None
+    table_density_m2_s_rad: Annotated[list[Range(0.0, 1.0e4)],
+                                      Field(max_length=10000)] | None = None
     direction_rad: Degrees = Field(0.0, alias="direction_deg")
     """Mean direction the waves travel towards, anticlockwise from +x."""
     spreading: Literal["none", "cos2", "cosn", "cos2s"] = "cos2"
-    spreading_exponent: Positive | None = None
+    spreading_exponent: Range(0.0, 200.0, above=True) | None = None
     """n of cos^n, or s of cos^2s."""
     components: Annotated[int, Field(ge=1, le=10000)] = 24
     discretisation: Literal["random", "random_in_bin", "equal_energy"] = "random"
     direction_assignment: Literal["paper", "random"] = "paper"
-    omega_min_rad_s: Positive | None = None
-    omega_max_rad_s: Positive | None = None
-    water_depth_m: Annotated[float, Field(gt=0, allow_inf_nan=True)] = math.inf
-    """Water depth, m; inf (the default) for deep water."""
+    omega_min_rad_s: Range(0.0, 20.0, above=True) | None = None
+    omega_max_rad_s: Range(0.0, 20.0, above=True) | None = None
+    water_depth_m: Annotated[float, Field(allow_inf_nan=True),
+                             AfterValidator(_water_depth)] = math.inf
+    """Water depth, m, at least 0.5 m and at most 12 000 m; inf (the default) for deep
+    water."""
     stretching: Literal["wheeler", "vertical"] = "wheeler"
 
     @model_validator(mode="after")
@@ -110,8 +154,8 @@ class SeaSpec(_Spec):
 class CurrentRow(_Spec):
     """One row of a tabulated current profile."""
 
-    depth_m: NonNegative
-    speed_m_s: NonNegative
+    depth_m: Depth
+    speed_m_s: Range(0.0, 10.0)
     direction_rad: Degrees = Field(alias="direction_deg")
 
 
@@ -126,12 +170,12 @@ class CurrentSpec(_Spec):
     """
 
     profile: Literal["uniform", "exponential", "power", "table"] = "uniform"
-    speed_m_s: NonNegative = 0.0
+    speed_m_s: Range(0.0, 10.0) = 0.0
     direction_rad: Degrees = Field(0.0, alias="direction_deg")
     """Direction the current flows towards, anticlockwise from +x."""
-    decay_per_m: NonNegative = 0.0
-    power_exponent: Positive = 1.0 / 7.0
-    table: list[CurrentRow] | None = None
+    decay_per_m: Range(0.0, 10.0) = 0.0
+    power_exponent: Range(0.0, 2.0, above=True) = 1.0 / 7.0
+    table: Annotated[list[CurrentRow], Field(max_length=10000)] | None = None
     """Rows {depth_m, speed_m_s, direction_deg}, depth increasing from the surface."""
 
     @model_validator(mode="after")
@@ -158,20 +202,20 @@ class WindSpec(_Spec):
     ``kaimal`` spectrum, realised as a Fourier series.
     """
 
-    speed_m_s: NonNegative = 0.0
+    speed_m_s: Range(0.0, 100.0) = 0.0
     direction_rad: Degrees = Field(0.0, alias="direction_deg")
     """Direction the wind blows towards, anticlockwise from +x."""
-    reference_height_m: Positive = 10.0
+    reference_height_m: Range(0.1, 1000.0) = 10.0
     profile: Literal["uniform", "power", "npd"] = "npd"
-    power_exponent: Positive = 0.12
+    power_exponent: Range(0.0, 1.0, above=True) = 0.12
     gust_spectrum: Literal["none", "npd", "kaimal"] = "none"
-    turbulence_intensity: Annotated[float, Field(gt=0, le=1)] = 0.10
+    turbulence_intensity: Range(0.0, 1.0, above=True) = 0.10
     """Kaimal: sigma_u / U(z)."""
-    length_scale_m: Positive | None = None
+    length_scale_m: Range(0.1, 1.0e5) | None = None
     """Kaimal integral length scale; default IEC 61400-1: 5.67 z below 60 m, 340.2 m above."""
     gust_components: Annotated[int, Field(ge=1, le=100000)] = 200
-    gust_frequency_min_hz: Positive = 1.0 / 3600.0
-    gust_frequency_max_hz: Positive = 0.5
+    gust_frequency_min_hz: Range(1.0e-6, 100.0) = 1.0 / 3600.0
+    gust_frequency_max_hz: Range(1.0e-6, 100.0) = 0.5
 
     @model_validator(mode="after")
     def _consistent(self) -> WindSpec:
@@ -185,8 +229,7 @@ class WindSpec(_Spec):
         return self
 
 
-Vector3 = Annotated[list[Annotated[float, Field(allow_inf_nan=False)]],
-                    Field(min_length=3, max_length=3)]
+Vector3 = Annotated[list[Position], Field(min_length=3, max_length=3)]
 
 
 class CoefficientRow(_Spec):
@@ -194,9 +237,9 @@ class CoefficientRow(_Spec):
     towards, in the vessel frame, anticlockwise from the bow)."""
 
     angle_rad: Degrees = Field(alias="angle_deg")
-    cx: float
-    cy: float
-    cn: float
+    cx: Range(-100.0, 100.0)
+    cy: Range(-100.0, 100.0)
+    cn: Range(-100.0, 100.0)
 
 
 class FlowLoadSpec(_Spec):
@@ -212,13 +255,13 @@ class FlowLoadSpec(_Spec):
     below it, as a positive depth, for current).
     """
 
-    frontal_area_m2: Positive | None = None
-    lateral_area_m2: Positive | None = None
-    height_m: NonNegative | None = None
-    cx: float = 1.0
-    cy: float = 1.0
-    cn: float = 0.05
-    table: list[CoefficientRow] | None = None
+    frontal_area_m2: Range(0.0, 1.0e5, above=True) | None = None
+    lateral_area_m2: Range(0.0, 1.0e5, above=True) | None = None
+    height_m: Range(0.0, 1000.0) | None = None
+    cx: Range(-100.0, 100.0) = 1.0
+    cy: Range(-100.0, 100.0) = 1.0
+    cn: Range(-100.0, 100.0) = 0.05
+    table: Annotated[list[CoefficientRow], Field(max_length=3600)] | None = None
 
     @model_validator(mode="after")
     def _angles(self) -> FlowLoadSpec:
@@ -236,14 +279,14 @@ class ThrusterSpec(_Spec):
 
     name: str
     kind: Literal["azimuth", "tunnel"]
-    x_m: float
-    y_m: float = 0.0
-    z_m: float | None = None
+    x_m: Position
+    y_m: Position = 0.0
+    z_m: Position | None = None
     """Default: at the keel."""
-    max_thrust_N: Positive
-    rate_N_s: Positive
+    max_thrust_N: Range(0.0, 1.0e8, above=True)
+    rate_N_s: Range(0.0, 1.0e9, above=True)
     """Largest change of each force component per second."""
-    time_constant_s: Positive = 1.0
+    time_constant_s: Range(0.01, 1000.0) = 1.0
 
 
 DEFAULT_THRUSTERS = [
@@ -266,35 +309,38 @@ class VesselSpec(_Spec):
     """
 
     hull: Literal["box", "ship"] = "box"
-    length_m: Positive = 36.25
-    beam_m: Positive = 9.6
-    depth_m: Positive = 2.7
-    mass_kg: Positive = 574_000.0
+    length_m: Range(1.0, 1000.0) = 36.25
+    beam_m: Range(0.5, 200.0) = 9.6
+    depth_m: Range(0.2, 100.0) = 2.7
+    mass_kg: Range(100.0, 1.0e9) = 574_000.0
     centre_of_gravity_m: Vector3 | None = None
     """Default: above the centre of buoyancy, at the waterline (z = 0)."""
-    radii_of_gyration_m: Vector3 | None = None
+    radii_of_gyration_m: Annotated[list[Range(0.0, 1000.0, above=True)],
+                                   Field(min_length=3, max_length=3)] | None = None
     """Default: 0.35 B, 0.25 L, 0.26 L (typical of barges)."""
-    bilge_radius_m: NonNegative | None = None
-    bow_rake_fraction: Annotated[float, Field(ge=0, le=0.5)] | None = None
-    bow_rake_height_m: NonNegative | None = None
-    panel_size_m: Positive = 1.0
-    database: str | None = None
+    bilge_radius_m: Range(0.0, 100.0) | None = None
+    bow_rake_fraction: Range(0.0, 0.5) | None = None
+    bow_rake_height_m: Range(0.0, 100.0) | None = None
+    panel_size_m: Range(0.01, 100.0) = 1.0
+    database: Annotated[str, Field(min_length=1, max_length=4096)] | None = None
     """Hydrodynamic database (NetCDF from ``seamujoco hull build``); default: the one shipped
     in assets/ for the paper's box barge."""
     roll_damping_ratio: Annotated[float, Field(ge=0, lt=1)] = 0.05
     """Linear viscous roll damping as a fraction of critical."""
-    roll_damping_quadratic: NonNegative = 0.0
+    roll_damping_quadratic: Range(0.0, 1.0e15) = 0.0
     """Quadratic roll damping B44q in M = -B44q |p| p, N m s^2."""
     radiation_order: Annotated[int, Field(ge=2, le=20, multiple_of=2)] = 12
     """Highest (even) order of each state-space radiation fit."""
     wind: FlowLoadSpec = FlowLoadSpec(cx=0.8, cy=0.9, cn=0.05)
     current: FlowLoadSpec = FlowLoadSpec(cx=1.0, cy=1.0, cn=0.05)
-    named_points: dict[str, Vector3] = {"crane_base": [5.5, -4.5, 1.15]}
+    named_points: Annotated[dict[Annotated[str, Field(min_length=1, max_length=100)], Vector3],
+                            Field(max_length=1000)] = {"crane_base": [5.5, -4.5, 1.15]}
     """Points of the vessel frame the models attach to; default: the paper's crane base."""
-    thrusters: list[ThrusterSpec] = DEFAULT_THRUSTERS
+    thrusters: Annotated[list[ThrusterSpec], Field(max_length=100)] = DEFAULT_THRUSTERS
     """Default: two azimuths aft (150 kN) and two bow tunnels (80 kN): a choice for the
     paper's barge, which the paper does not give."""
-    initial_position_m: Annotated[list[float], Field(min_length=2, max_length=2)] = [0.0, 0.0]
+    initial_position_m: Annotated[list[Range(-1.0e6, 1.0e6)],
+                                  Field(min_length=2, max_length=2)] = [0.0, 0.0]
     initial_heading_rad: Degrees = Field(0.0, alias="initial_heading_deg")
 
     @model_validator(mode="after")
@@ -309,8 +355,8 @@ class VesselSpec(_Spec):
 
 
 class SetPointSpec(_Spec):
-    north_m: float = 0.0
-    east_m: float = 0.0
+    north_m: Range(-1.0e6, 1.0e6) = 0.0
+    east_m: Range(-1.0e6, 1.0e6) = 0.0
     heading_rad: Degrees = Field(0.0, alias="heading_deg")
     """Clockwise from north (NED), degrees in the file."""
 
@@ -322,10 +368,10 @@ class DPSpec(_Spec):
     """filtered: with the wave filter; measured: DP on the raw measurements; off: drifting."""
     allocation: Literal["thrusters", "direct"] = "thrusters"
     """thrusters: allocation to the vessel's thrusters; direct: tau on the hull (the paper)."""
-    control_period_s: Positive = 0.1
+    control_period_s: Range(0.0, 10.0, above=True) = 0.1
     set_point: SetPointSpec | None = None
     """Default: the vessel's initial position and heading."""
-    natural_period_s: Annotated[list[Positive], Field(min_length=3, max_length=3)] = [
+    natural_period_s: Annotated[list[Range(1.0, 3600.0)], Field(min_length=3, max_length=3)] = [
         100.0, 100.0, 80.0]
     damping_ratio: Annotated[float, Field(gt=0, le=2)] = 0.8
     integral_ratio: Annotated[float, Field(ge=0, le=1)] = 0.1
@@ -334,18 +380,17 @@ class DPSpec(_Spec):
     """Start on station in the steady state against the mean current and wind (observer bias,
     integral and thrust set to balance them), as a DP vessel is when a lift begins; false:
     a cold start from zero thrust."""
-    peak_period_s: Positive | None = None
+    peak_period_s: Range(1.0, 40.0) | None = None
     """Wave filter tuning; default: the sea's Tp (or 10 s in calm water)."""
-    heading_priority: Positive = 1.0e4
-    position_noise_m: NonNegative = 0.0
-    heading_noise_rad: Annotated[float, Field(ge=0, allow_inf_nan=False),
-                                 AfterValidator(math.radians)] = Field(0.0, alias="heading_noise_deg")
+    heading_priority: Range(1.0e-6, 1.0e12) = 1.0e4
+    position_noise_m: Range(0.0, 100.0) = 0.0
+    heading_noise_rad: Angle(0.0, 90.0) = Field(0.0, alias="heading_noise_deg")
 
 
 class EnvironmentSpec(_Spec):
     """Everything the one shared Environment is realised from."""
 
-    seed: Annotated[int, Field(ge=0)] = 0
+    seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
     constants: ConstantsSpec = ConstantsSpec()
     sea: SeaSpec = SeaSpec(spectrum="none")
     current: CurrentSpec = CurrentSpec()
@@ -363,37 +408,35 @@ class EnvironmentSpec(_Spec):
         return self
 
 
-PositiveVector3 = Annotated[list[Positive], Field(min_length=3, max_length=3)]
+PayloadSize = Annotated[list[Range(0.01, 100.0)], Field(min_length=3, max_length=3)]
 
 
 class CraneSpec(_Spec):
     """The crane on the vessel (paper Table 2): column, boom, slew and luff servos."""
 
-    base_point: str = "crane_base"
+    base_point: Annotated[str, Field(max_length=100)] = "crane_base"
     """Name of the vessel's named point the crane stands on (vessel frame, m)."""
-    height_m: Positive = 8.0
-    boom_length_m: Positive = 5.0
+    height_m: Range(0.0, 300.0, above=True) = 8.0
+    boom_length_m: Range(0.0, 300.0, above=True) = 5.0
     slew_rad: Degrees = Field(-math.pi / 2, alias="slew_deg")  # defaults are stored as given: radians
     """Initial slew, anticlockwise from the vessel's x seen from above: -90 puts the boom over
     the starboard side, where the paper's crane base (y = -4.5 m) stands."""
     luff_rad: Degrees = Field(0.0, alias="luff_deg")
     """Initial luff: 0 = boom horizontal, positive up."""
-    slew_rate_rad_s: Annotated[float, Field(gt=0, allow_inf_nan=False),
-                               AfterValidator(math.radians)] = Field(math.radians(2.0),
-                                                                     alias="slew_rate_deg_s")
-    luff_rate_rad_s: Annotated[float, Field(gt=0, allow_inf_nan=False),
-                               AfterValidator(math.radians)] = Field(math.radians(1.0),
-                                                                     alias="luff_rate_deg_s")
+    slew_rate_rad_s: Angle(0.0, 90.0, above=True) = Field(math.radians(2.0),
+                                                           alias="slew_rate_deg_s")
+    luff_rate_rad_s: Angle(0.0, 90.0, above=True) = Field(math.radians(1.0),
+                                                           alias="luff_rate_deg_s")
 
 
 class WinchSpec(_Spec):
     """The winch: speed commands (from the schedule) reached at ``acceleration_m_s2``, the
     wire length held within [min_length_m, max_length_m]."""
 
-    max_speed_m_s: Positive = 0.5
-    acceleration_m_s2: Positive = 0.1
-    min_length_m: Positive = 1.0
-    max_length_m: Positive | None = None
+    max_speed_m_s: Range(0.0, 10.0, above=True) = 0.5
+    acceleration_m_s2: Range(0.0, 10.0, above=True) = 0.1
+    min_length_m: Range(0.1, 1.2e4) = 1.0
+    max_length_m: Range(0.1, 1.2e4) | None = None
     """Default: as long as the water depth allows (crane tip height + depth), 500 m in deep
     water."""
 
@@ -401,54 +444,55 @@ class WinchSpec(_Spec):
 class CableSpec(_Spec):
     """The crane wire as a chain of links (seamujoco.model.lift)."""
 
-    length_m: Positive = 15.0
+    length_m: Range(0.1, 1.2e4) = 15.0
     """Initial unstretched length from the crane tip to the hook, m."""
     segments: Annotated[int, Field(ge=2, le=200)] = 20
-    diameter_m: Positive = 0.03
-    mass_per_length_kg_m: Positive = 5.55
+    diameter_m: Range(0.001, 1.0) = 0.03
+    mass_per_length_kg_m: Range(0.001, 1000.0) = 5.55
     """Default: the steel section of a 0.03 m rope, 7850 kg/m^3 x pi d^2 / 4 (conservative)."""
-    ea_N: Positive = 6.0e7
-    damping_ratio: NonNegative = 0.02
-    joint_damping_N_m_s_rad: NonNegative = 100.0
-    drag_normal: NonNegative = 1.2
-    drag_tangential: NonNegative = 0.01
-    hook_mass_kg: Positive = 200.0
+    ea_N: Range(1.0e3, 1.0e11) = 6.0e7
+    damping_ratio: Range(0.0, 10.0) = 0.02
+    joint_damping_N_m_s_rad: Range(0.0, 1.0e9) = 100.0
+    drag_normal: Coefficient = 1.2
+    drag_tangential: Coefficient = 0.01
+    hook_mass_kg: Range(1.0, 1.0e6) = 200.0
 
 
 class SlingSpec(_Spec):
     """Four slings from the hook to the payload's top corners."""
 
-    length_m: Positive = 2.0
-    ea_N: Positive = 2.0e7
+    length_m: Range(0.05, 100.0) = 2.0
+    ea_N: Range(1.0e3, 1.0e11) = 2.0e7
 
 
 class PayloadSpec(_Spec):
     """The lifted box (paper Table 2: 1 x 1 x 1 m, 5 t) and its hydrodynamic coefficients."""
 
-    size_m: PositiveVector3 = [1.0, 1.0, 1.0]
-    mass_kg: Positive = 5000.0
-    centre_of_gravity_m: Vector3 = [0.0, 0.0, 0.0]
+    size_m: PayloadSize = [1.0, 1.0, 1.0]
+    mass_kg: Range(1.0, 1.0e7) = 5000.0
+    centre_of_gravity_m: Annotated[list[Range(-50.0, 50.0)],
+                                   Field(min_length=3, max_length=3)] = [0.0, 0.0, 0.0]
     """From the box centre, payload axes."""
-    drag: Annotated[list[NonNegative], Field(min_length=3, max_length=3)] = [1.05, 1.05, 1.05]
+    drag: Annotated[list[Coefficient], Field(min_length=3, max_length=3)] = [1.05, 1.05, 1.05]
     """C_d across each body axis (DNV-RP-C205: 1.05 for a cube)."""
-    added_mass: NonNegative = 0.68
+    added_mass: Coefficient = 0.68
     """C_a on the box volume (DNV-RP-N103: 0.68 for a cube)."""
-    slamming: NonNegative = 5.0
-    exit: NonNegative = 0.0
+    slamming: Coefficient = 5.0
+    exit: Coefficient = 0.0
     """Water-exit suction coefficient C_e (no public default; 0 = off)."""
-    slam_depth_fraction: Annotated[float, Field(gt=0, le=1)] = 0.1
-    wind_drag: NonNegative = 1.05
+    slam_depth_fraction: Range(0.0, 1.0, above=True) = 0.1
+    wind_drag: Coefficient = 1.05
 
 
 class SolverSpec(_Spec):
-    timestep_s: Annotated[float, Field(gt=0, le=0.05)] = 0.005
+    timestep_s: Range(1.0e-5, 0.05) = 0.005
     integrator: Literal["implicitfast", "implicit", "euler", "rk4"] = "implicitfast"
 
 
 class OutputSpec(_Spec):
-    record_period_s: Positive = 0.1
+    record_period_s: Range(0.0, 3600.0, above=True) = 0.1
     """Rows of the CSVs and frames of the replay, every this many seconds."""
-    statistics_from_s: NonNegative = 0.0
+    statistics_from_s: Range(0.0, 1.0e6) = 0.0
     """The summary's statistics (extremes, slack events, snap loads, DAF) from this time on:
     the vessel starts at rest in a developed sea, a start-up transient to leave out."""
     plots: bool = True
@@ -482,11 +526,10 @@ class EventSpec(_Spec):
     crane's rate), hold (winch stopped, crane held where it is), stop (ends the run)."""
 
     action: Literal["winch", "slew", "luff", "hold", "stop"]
-    at_s: NonNegative | None = None
-    when: str | None = None
-    speed_m_s: float | None = None
-    angle_rad: Annotated[float, Field(allow_inf_nan=False), AfterValidator(math.radians)] | None = \
-        Field(None, alias="angle_deg")
+    at_s: Range(0.0, 1.0e6) | None = None
+    when: Annotated[str, Field(max_length=200)] | None = None
+    speed_m_s: Range(-10.0, 10.0) | None = None
+    angle_rad: Degrees | None = Field(None, alias="angle_deg")
 
     @model_validator(mode="after")
     def _consistent(self) -> EventSpec:
@@ -512,8 +555,9 @@ class Scenario(EnvironmentSpec):
     """A scenario file: the environment tables, the vessel and its DP, the lifting system,
     the solver, the schedule and the outputs."""
 
-    title: str = ""
-    duration_s: Positive = 30.0
+    title: Annotated[str, Field(max_length=200)] = ""
+    """Plain text (never mathtext) on the plots and the summary."""
+    duration_s: Range(0.0, 1.0e6, above=True) = 30.0
     vessel: VesselSpec = VesselSpec()
     dp: DPSpec = DPSpec()
     crane: CraneSpec = CraneSpec()
@@ -523,7 +567,7 @@ class Scenario(EnvironmentSpec):
     payload: PayloadSpec = PayloadSpec()
     solver: SolverSpec = SolverSpec()
     output: OutputSpec = OutputSpec()
-    schedule: list[EventSpec] = []
+    schedule: Annotated[list[EventSpec], Field(max_length=10000)] = []
 
     def crane_tip_height(self) -> float:
         """Height (m) of the crane tip above the calm waterline at the initial luff angle."""
@@ -542,6 +586,9 @@ class Scenario(EnvironmentSpec):
     @model_validator(mode="after")
     def _run_consistent(self) -> Scenario:
         dt = self.solver.timestep_s
+        if self.duration_s < dt:
+            raise ValueError(f"duration_s: {self.duration_s} s is less than one time step "
+                             f"(solver.timestep_s = {dt} s)")
         for key, period in (("dp.control_period_s", self.dp.control_period_s),
                             ("output.record_period_s", self.output.record_period_s)):
             ratio = period / dt
