@@ -9,13 +9,12 @@ import argparse
 import json
 import math
 import os
+import signal
 import sys
+import threading
 from pathlib import Path
 
-import numpy as np
-
 from seamujoco.errors import InputError
-from seamujoco.outputs import plot_sea
 
 
 def _sea_summary(env) -> dict:
@@ -85,6 +84,8 @@ def _cmd_sea(args: argparse.Namespace) -> int:
             raise InputError(f"--plot = {args.plot!r}: must name a .png file")
         if not plot_path.parent.exists():
             raise InputError(f"--plot = {args.plot!r}: folder {plot_path.parent} does not exist")
+        from seamujoco.outputs import plot_sea
+
         plot_sea(env, plot_path, title)
     if args.json:
         print(json.dumps({"summary": _sea_summary(env), "environment": env.to_dict()},
@@ -97,6 +98,8 @@ def _cmd_sea(args: argparse.Namespace) -> int:
 
 
 def _cmd_hull_build(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from seamujoco.hydro import bem
     from seamujoco.hydro.vessel import default_database_path, vessel_data
     from seamujoco.scenario import Scenario, load_scenario
@@ -142,6 +145,8 @@ def _cmd_hull_import(args: argparse.Namespace) -> int:
 
 
 def _cmd_hull_info(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from seamujoco.hydro import rao
     from seamujoco.hydro.radiation import RadiationModel
     from seamujoco.hydro.vessel import vessel_data
@@ -177,9 +182,11 @@ def _cmd_hull_info(args: argparse.Namespace) -> int:
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from seamujoco.scenario import load_scenario
+    from seamujoco.scenario.load import require_runnable
     from seamujoco.sim.runner import run
 
     scenario = load_scenario(args.scenario)
+    require_runnable(scenario, Path(args.scenario).name)
     result = run(scenario, Path(args.out), force=args.force, plots=not args.no_plots)
     if args.render and result.status in ("completed", "interrupted"):
         import subprocess
@@ -403,12 +410,27 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+MAX_MESSAGE = 400
+"""The longest error line printed (a value echoed whole could be megabytes)."""
+
+
+def one_line(text: str) -> str:
+    """An error message as one line of at most MAX_MESSAGE characters."""
+    text = " ".join(str(text).split())
+    return text if len(text) <= MAX_MESSAGE else text[:MAX_MESSAGE - 3] + "..."
+
+
 def main(argv: list[str] | None = None) -> int:
+    previous = None
     try:
+        if threading.current_thread() is threading.main_thread():
+            # SIGTERM ends a command as Ctrl-C does ("interrupted", exit 130); a run and a
+            # study install their own handlers to stop cleanly and write what they have
+            previous = signal.signal(signal.SIGTERM, signal.default_int_handler)
         args = build_parser().parse_args(argv)
         return args.func(args)
     except InputError as exc:
-        print(f"seamujoco: error: {exc}", file=sys.stderr)
+        print(f"seamujoco: error: {one_line(exc)}", file=sys.stderr)
         return InputError.exit_code
     except KeyboardInterrupt:
         print("seamujoco: interrupted", file=sys.stderr)
@@ -416,3 +438,6 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # output piped into a reader that stopped (head, less)
         sys.stdout = open(os.devnull, "w")
         return 0
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)

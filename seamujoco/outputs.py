@@ -238,6 +238,9 @@ def _pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
+    # titles and labels carry the user's text: a "$" is a dollar, never mathtext (whose
+    # parse errors would come after the whole simulation)
+    matplotlib.rcParams["text.parse_math"] = False
     import matplotlib.pyplot as plt
 
     return plt

@@ -85,9 +85,41 @@ def _geometry(spec, rho: float) -> HullGeometry:
     return HullGeometry(L, B, D, draft, r, frac, rake)
 
 
+MAX_PANELS = 20000
+"""The most panels a hull mesh may have (the shipped barge has about 1000 at 1 m)."""
+
+
+def _check_extent(spec) -> None:
+    """Points of the vessel frame lie on or in the hull: within its length and beam, between
+    the keel and a hull length above the waterline (a 10 km offset is a typing error, not a
+    vessel); the radii of gyration within the hull's length; a mesh of bounded size."""
+    L, B, D = spec.length_m, spec.beam_m, spec.depth_m
+    low, high = np.array([-L / 2, -B / 2, -D]), np.array([L / 2, B / 2, L])
+
+    def check(key: str, point) -> None:
+        if point is not None and not np.all((low <= point) & (point <= high)):
+            raise InputError(f"{key} = {list(map(float, point))}: must lie on the hull: x within "
+                             f"±{L / 2:g} m, y within ±{B / 2:g} m, z from -{D:g} to {L:g} m")
+
+    check("vessel.centre_of_gravity_m", spec.centre_of_gravity_m)
+    for name, point in spec.named_points.items():
+        check(f"vessel.named_points.{name}", point)
+    for i, t in enumerate(spec.thrusters):
+        check(f"vessel.thrusters.{i}", [t.x_m, t.y_m, -D if t.z_m is None else t.z_m])
+    if spec.radii_of_gyration_m is not None and max(spec.radii_of_gyration_m) > L:
+        raise InputError(f"vessel.radii_of_gyration_m = {list(spec.radii_of_gyration_m)}: "
+                         f"each must be at most the hull's length {L:g} m")
+    panels = 2.0 * (L * B + L * D + B * D) / spec.panel_size_m**2
+    if panels > MAX_PANELS or spec.panel_size_m > min(B, D) / 2:
+        raise InputError(f"vessel.panel_size_m = {spec.panel_size_m:g}: must be at most half "
+                         f"the smaller of beam and depth ({min(B, D) / 2:g} m) and give at "
+                         f"most {MAX_PANELS} panels (this gives {panels:.0f})")
+
+
 def vessel_data(spec, rho: float = 1025.0, g: float = 9.81, water_depth: float = math.inf,
                 load_database: bool = True, base_dir: Path | None = None) -> VesselData:
     """Assemble the vessel of a :class:`~seamujoco.scenario.schema.VesselSpec`."""
+    _check_extent(spec)
     geom = _geometry(spec, rho)
     mesh = hull_mesh(geom, spec.panel_size_m)
     hs0 = hydrostatics(mesh, spec.mass_kg, np.zeros(3), rho, g)
@@ -97,7 +129,7 @@ def vessel_data(spec, rho: float = 1025.0, g: float = 9.81, water_depth: float =
              else np.array([0.35 * spec.beam_m, 0.25 * spec.length_m, 0.26 * spec.length_m]))
     hs = hydrostatics(mesh, spec.mass_kg, cog, rho, g)
     if hs.gm_t <= 0 or hs.gm_l <= 0:
-        raise InputError(f"vessel.centre_of_gravity_m = {list(cog)}: the hull is unstable "
+        raise InputError(f"vessel.centre_of_gravity_m = {cog.tolist()}: the hull is unstable "
                          f"(GM_T = {hs.gm_t:.2f} m, GM_L = {hs.gm_l:.2f} m)")
     data = VesselData(spec, geom, mesh, spec.mass_kg, cog, spec.mass_kg * radii**2, hs, None)
     if not load_database:
@@ -108,7 +140,14 @@ def vessel_data(spec, rho: float = 1025.0, g: float = 9.81, water_depth: float =
     if not path.exists():
         raise InputError(f"vessel.database = {str(path)!r}: file not found; build it with "
                          f"`seamujoco hull build SCENARIO.toml --out {path}`")
-    db = HydroDatabase.load(path)
+    if not path.is_file() or path.stat().st_size == 0:
+        raise InputError(f"vessel.database = {str(path)!r}: not a file with a database in it "
+                         "(a NetCDF file from `seamujoco hull build`)")
+    try:
+        db = HydroDatabase.load(path)
+    except Exception as exc:  # xarray and scipy raise many kinds on a file that is not theirs
+        raise InputError(f"vessel.database = {str(path)!r}: not a seamujoco hydrodynamic "
+                         f"database ({type(exc).__name__}: {exc})") from None
     check_database(db, data, rho, water_depth, path)
     return VesselData(spec, geom, mesh, spec.mass_kg, cog, data.inertia, hs, db)
 
@@ -116,6 +155,13 @@ def vessel_data(spec, rho: float = 1025.0, g: float = 9.81, water_depth: float =
 def check_database(db: HydroDatabase, data: VesselData, rho: float, water_depth: float,
                    path: Path) -> None:
     """The database must belong to this hull, density and (roughly) depth."""
+    if not math.isclose(db.rho, rho, rel_tol=1e-9):
+        raise InputError(f"constants.rho_water = {rho:g}: the database was built for "
+                         f"{db.rho:g}")
+
+    def shown(value) -> str:
+        return value if isinstance(value, str) else f"{float(value):.6g}"
+
     want = data.geometry_attrs()
     for key in GEOMETRY_KEYS:
         have = db.attrs.get(key)
@@ -124,10 +170,9 @@ def check_database(db: HydroDatabase, data: VesselData, rho: float, water_depth:
         ok = have == want[key] if isinstance(want[key], str) else math.isclose(
             float(have), float(want[key]), rel_tol=1e-6, abs_tol=1e-9)
         if not ok:
-            raise InputError(f"vessel.database = {str(path)!r}: built for {key} = {have}, the "
-                             f"vessel has {want[key]}; rebuild it with `seamujoco hull build`")
-    if not math.isclose(db.rho, rho, rel_tol=1e-9):
-        raise InputError(f"constants.rho_water = {rho}: the database was built for {db.rho}")
+            raise InputError(f"vessel.database = {str(path)!r}: built for {key} = "
+                             f"{shown(have)}, the vessel has {shown(want[key])}; rebuild it "
+                             "with `seamujoco hull build`")
     # a deep-water database serves depths beyond half the longest wave it holds (2 pi g / w^2)
     if math.isinf(db.water_depth) and not math.isinf(water_depth):
         longest = 2 * math.pi * db.g / db.omega[0] ** 2

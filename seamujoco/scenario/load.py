@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import stat
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -24,6 +25,49 @@ def _merge(base: dict, override: dict) -> dict:
     return out
 
 
+MAX_FILE_BYTES = 1 << 20
+"""The largest scenario or study file read (1 MiB; the largest shipped is a few kB)."""
+MAX_INCLUDE_DEPTH = 16
+
+
+def read_toml(path: Path, what: str = "scenario") -> dict:
+    """The tables of a TOML file, refusing (one line) what is not a regular UTF-8 text file
+    of at most MAX_FILE_BYTES: devices, FIFOs and folders are never opened."""
+    try:
+        info = path.stat()
+    except FileNotFoundError:
+        raise InputError(f"{what}: file not found: {path}") from None
+    except OSError as exc:
+        raise InputError(f"{what}: {path}: cannot be read: {exc.strerror}") from None
+    if stat.S_ISDIR(info.st_mode):
+        raise InputError(f"{what}: {path} is a folder, not a file")
+    if not stat.S_ISREG(info.st_mode):
+        raise InputError(f"{what}: {path} is not a regular file (a device, FIFO or socket)")
+    if info.st_size > MAX_FILE_BYTES:
+        raise InputError(f"{what}: {path.name} is {info.st_size} bytes; a scenario or study "
+                         f"file has at most {MAX_FILE_BYTES} bytes")
+    try:
+        with path.open("rb") as fh:
+            raw = fh.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise InputError(f"{what}: {path}: cannot be read: {exc.strerror}") from None
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise InputError(f"{path.name}: is UTF-16 text; TOML files are UTF-8 (save it as UTF-8)")
+    if b"\x00" in raw:
+        raise InputError(f"{path.name}: is a binary file, not TOML text")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path.name}: is not UTF-8 text (byte {exc.start}); TOML files are "
+                         "UTF-8") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{path.name}: not valid TOML: {exc}") from None
+    except RecursionError:
+        raise InputError(f"{path.name}: arrays or tables nested too deeply") from None
+
+
 def read_scenario_toml(path: Path, chain: tuple[Path, ...] = ()) -> dict:
     """The merged tables of a scenario file and its includes (not yet validated)."""
     path = path.resolve()
@@ -31,21 +75,15 @@ def read_scenario_toml(path: Path, chain: tuple[Path, ...] = ()) -> dict:
         cycle = " -> ".join(p.name for p in (*chain, path))
         raise InputError(f"{chain[-1].name}: include = {path.name!r}: includes form a cycle "
                          f"({cycle})")
-    try:
-        with path.open("rb") as fh:
-            data = tomllib.load(fh)
-    except FileNotFoundError:
-        where = f"{chain[-1].name}: include" if chain else "scenario"
-        raise InputError(f"{where}: file not found: {path}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{path.name}: not valid TOML: {exc}") from None
-    except OSError as exc:
-        raise InputError(f"{path}: cannot be read: {exc.strerror}") from None
+    if len(chain) >= MAX_INCLUDE_DEPTH:
+        raise InputError(f"{chain[-1].name}: include = {path.name!r}: more than "
+                         f"{MAX_INCLUDE_DEPTH} levels of includes")
+    data = read_toml(path, f"{chain[-1].name}: include" if chain else "scenario")
     includes = data.pop("include", [])
     if isinstance(includes, str):
         includes = [includes]
     if not isinstance(includes, list) or not all(isinstance(i, str) for i in includes):
-        raise InputError(f"{path.name}: include = {includes!r}: must be a file name or a "
+        raise InputError(f"{path.name}: include = {_fmt(includes)}: must be a file name or a "
                          "list of file names")
     merged: dict = {}
     for name in includes:
@@ -133,3 +171,12 @@ def load_scenario(path: str | Path) -> Scenario:
     """Read, merge the includes of, and validate a scenario file; raises InputError."""
     p = Path(path)
     return scenario_from_dict(read_scenario_toml(p), p.name)
+
+
+def require_runnable(scenario: Scenario, source: str) -> None:
+    """A scenario to run must say how long and in what sea: an empty file would otherwise
+    run 30 s of calm-water defaults that nobody asked for."""
+    for key, what in (("duration_s", "the simulated time, s"),
+                      ("sea", 'a [sea] table (spectrum = "none" for calm water)')):
+        if key not in scenario.model_fields_set:
+            raise InputError(f"{source}: {key}: required to run ({what})")

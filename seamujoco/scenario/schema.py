@@ -486,7 +486,9 @@ class PayloadSpec(_Spec):
 
 class SolverSpec(_Spec):
     timestep_s: Range(1.0e-5, 0.05) = 0.005
-    integrator: Literal["implicitfast", "implicit", "euler", "rk4"] = "implicitfast"
+    integrator: Literal["implicitfast", "implicit", "euler"] = "implicitfast"
+    """MuJoCo's integrator. Not RK4: the loads are set between mj_step1 and mj_step2, a
+    split that MuJoCo's RK4 does not have (its mj_step2 takes an Euler step)."""
 
 
 class OutputSpec(_Spec):

@@ -24,19 +24,27 @@ import copy
 import hashlib
 import itertools
 import json
-import tomllib
+import math
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from seamujoco.errors import InputError
-from seamujoco.scenario.load import format_validation_error, read_scenario_toml, scenario_from_dict
-from seamujoco.scenario.schema import Scenario
+from seamujoco.scenario.load import (
+    format_validation_error,
+    read_scenario_toml,
+    read_toml,
+    require_runnable,
+    scenario_from_dict,
+)
+from seamujoco.scenario.schema import Range, Scenario
+
+MAX_CASES = 10000
 
 
 class _Spec(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=True)
 
 
 class SweepSpec(_Spec):
@@ -61,10 +69,10 @@ class SweepSpec(_Spec):
 
 
 class CriteriaSpec(_Spec):
-    slack_fraction: float = Field(0.1, ge=0, le=1)
-    safe_working_load_N: float | None = Field(None, gt=0)
-    max_daf: float | None = Field(None, gt=1)
-    max_slamming_N: float | None = Field(None, gt=0)
+    slack_fraction: Range(0.0, 1.0) = 0.1
+    safe_working_load_N: Range(0.0, 1.0e9, above=True) | None = None
+    max_daf: Range(1.0, 100.0, above=True) | None = None
+    max_slamming_N: Range(0.0, 1.0e9, above=True) | None = None
 
 
 class StudyOutputSpec(_Spec):
@@ -75,8 +83,8 @@ class StudyOutputSpec(_Spec):
 
 
 class StudySpec(_Spec):
-    base: str
-    title: str = ""
+    base: Annotated[str, Field(min_length=1, max_length=4096)]
+    title: Annotated[str, Field(max_length=200)] = ""
     overrides: dict[str, Any] = {}
     sweep: SweepSpec
     criteria: CriteriaSpec = CriteriaSpec()
@@ -115,13 +123,7 @@ def load_study(path) -> tuple[StudySpec, list[Case]]:
     """Read and validate a study and every one of its cases (one-line errors naming the case
     and the key)."""
     path = Path(path)
-    try:
-        with path.open("rb") as fh:
-            raw = tomllib.load(fh)
-    except FileNotFoundError:
-        raise InputError(f"study: file not found: {path}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{path.name}: not valid TOML: {exc}") from None
+    raw = read_toml(path, "study")
     try:
         spec = StudySpec.model_validate(raw)
     except ValidationError as exc:
@@ -130,7 +132,11 @@ def load_study(path) -> tuple[StudySpec, list[Case]]:
     base = read_scenario_toml(base_path)
     for key, value in spec.overrides.items():
         set_path(base, key, value)
-    if spec.sweep.mode == "grid":
+    grid = spec.sweep.mode == "grid"
+    count = math.prod(len(v) for v in spec.sweep.axes.values()) if grid else len(spec.sweep.cases)
+    if count > MAX_CASES:
+        raise InputError(f"{path.name}: sweep: {count} cases; a study has at most {MAX_CASES}")
+    if grid:
         keys = list(spec.sweep.axes)
         combos = [dict(zip(keys, combo, strict=True))
                   for combo in itertools.product(*spec.sweep.axes.values())]
@@ -145,10 +151,8 @@ def load_study(path) -> tuple[StudySpec, list[Case]]:
         except (KeyError, IndexError, ValueError, TypeError):
             raise InputError(f"{path.name}: case {i}: {key!r} is not a path into the "
                              f"scenario") from None
-        try:
-            scenario = scenario_from_dict(data, f"{path.name}: case {i} ({values})")
-        except InputError:
-            raise
+        scenario = scenario_from_dict(data, f"{path.name}: case {i} ({values})")
+        require_runnable(scenario, f"{path.name}: case {i}")
         digest = hashlib.sha256(json.dumps(values, sort_keys=True, default=str).encode())
         cases.append(Case(index=i, values=values, scenario=scenario,
                           name=f"case_{i:04d}_{digest.hexdigest()[:8]}"))
