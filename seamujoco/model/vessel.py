@@ -63,8 +63,7 @@ def vessel_spec(vessel, timestep: float, gravity: float = 9.81,
     spec.compiler.degree = False
     spec.option.timestep = timestep
     spec.option.gravity = [0.0, 0.0, -gravity]
-    spec.option.integrator = {"euler": mujoco.mjtIntegrator.mjINT_EULER,
-                              "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+    spec.option.integrator = {"implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
                               "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT}[integrator]
     s = vessel.spec
     add_vessel(spec, vessel, s.initial_position_m, s.initial_heading_rad)

@@ -486,9 +486,11 @@ class PayloadSpec(_Spec):
 
 class SolverSpec(_Spec):
     timestep_s: Range(1.0e-5, 0.05) = 0.005
-    integrator: Literal["implicitfast", "implicit", "euler"] = "implicitfast"
+    integrator: Literal["implicitfast", "implicit"] = "implicitfast"
     """MuJoCo's integrator. Not RK4: the loads are set between mj_step1 and mj_step2, a
-    split that MuJoCo's RK4 does not have (its mj_step2 takes an Euler step)."""
+    split that MuJoCo's RK4 does not have (its mj_step2 takes an Euler step). Not Euler:
+    the semi-implicit Euler step diverged within 0.03 s on the lift model (stiff wire and
+    slings) at every time step tried, 0.005 s down to 0.0005 s."""
 
 
 class OutputSpec(_Spec):
