@@ -252,7 +252,7 @@ def _add_render_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--camera", default="overview", help="overview, follow or underwater")
     p.add_argument("--speedup", type=float, default=1.0,
                    help="simulated seconds per video second")
-    p.add_argument("--workers", type=int, default=2, help="processes drawing frames")
+    p.add_argument("--workers", type=_workers, default=2, help="processes drawing frames")
 
 
 def _cmd_study(args: argparse.Namespace) -> int:
@@ -305,6 +305,17 @@ def _cmd_cosim(args: argparse.Namespace) -> int:
     return 0 if s["status"] == "completed" else 1
 
 
+def _workers(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"--workers = {text!r}: must be a whole number of "
+                                         "processes, at least 1")
+    return value
+
+
 def _seed(text: str) -> int:
     try:
         value = int(text)
@@ -344,7 +355,8 @@ def build_parser() -> argparse.ArgumentParser:
     study = sub.add_parser("study", help="sweep sea states and operations: allowable Hs")
     study.add_argument("study", help="study file (TOML)")
     study.add_argument("--out", required=True, help="output folder (resumed if it exists)")
-    study.add_argument("--workers", type=int, default=2, help="local worker processes")
+    study.add_argument("--workers", type=_workers, default=2, help="local worker processes "
+                       "(at most one per case to run)")
     study.add_argument("--dask", metavar="ADDRESS", help="a Dask scheduler to run the cases on")
     study.set_defaults(func=_cmd_study)
 
@@ -432,12 +444,18 @@ def main(argv: list[str] | None = None) -> int:
     except InputError as exc:
         print(f"seamujoco: error: {one_line(exc)}", file=sys.stderr)
         return InputError.exit_code
-    except KeyboardInterrupt:
-        print("seamujoco: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as exc:  # a study says what it kept
+        print(f"seamujoco: interrupted{': ' + str(exc) if str(exc) else ''}", file=sys.stderr)
         return 130
     except BrokenPipeError:  # output piped into a reader that stopped (head, less)
         sys.stdout = open(os.devnull, "w")
         return 0
+    except Exception as exc:  # a defect of ours: one line, the traceback on request
+        if os.environ.get("SEAMUJOCO_TRACEBACK"):
+            raise
+        print(f"seamujoco: internal error: {one_line(f'{type(exc).__name__}: {exc}')} "
+              "(a defect: please report it; SEAMUJOCO_TRACEBACK=1 shows where)", file=sys.stderr)
+        return 1
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)

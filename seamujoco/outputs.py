@@ -204,11 +204,24 @@ def write_csv(path: Path, table: dict[str, np.ndarray], digits: int = 10) -> Non
     """Columns in order, floats with ``digits`` significant digits (deterministic text for
     byte-identical reruns; 17 keeps every bit)."""
     names = list(table)
-    columns = [np.asarray(table[n], float) for n in names]
+    columns = [_cells(table[n], digits) for n in names]
     lines = [",".join(names)]
-    for row in zip(*columns, strict=True):
-        lines.append(",".join(f"{v:.{digits}g}" for v in row))
+    lines += [",".join(row) for row in zip(*columns, strict=True)]
     write_atomic(path, "\n".join(lines) + "\n")
+
+
+def _cells(values, digits: int) -> list[str]:
+    """A column as CSV cells: numbers (and booleans, as 0/1) with ``digits`` significant
+    digits; a column holding text (a study axis such as dp.mode) as quoted-when-needed text."""
+    try:
+        numbers = np.asarray(values, float)
+    except (TypeError, ValueError):
+        return [_quoted(str(v)) for v in values]
+    return [f"{v:.{digits}g}" for v in numbers]
+
+
+def _quoted(text: str) -> str:
+    return f'"{text.replace(chr(34), 2 * chr(34))}"' if any(c in text for c in ',"\n') else text
 
 
 def read_csv(path: Path) -> dict[str, np.ndarray]:

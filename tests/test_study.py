@@ -183,3 +183,99 @@ def test_bad_study_input_is_one_line_exit_2(tmp_path, capsys, body, message):
     assert main(["study", str(study), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and message in err, err
+
+
+def _study(tmp_path, axes: str, duration: float = 2.0) -> Path:
+    study = tmp_path / "study.toml"
+    study.write_text(f'base = "{ROOT}/scenarios/quick.toml"\n[overrides]\nduration_s = '
+                     f'{duration}\n[sweep]\naxes = {{ {axes} }}\n[output]\nplots = false\n')
+    return study
+
+
+def test_a_study_axis_of_text_writes_cases_csv_and_resumes(tmp_path):
+    study = _study(tmp_path, '"dp.mode" = ["filtered", "measured"]')
+    done = run_study(study, tmp_path / "out", workers=2)
+    assert done["ran"] == 2
+    lines = (tmp_path / "out" / "cases.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    column = header.index("dp.mode")
+    assert sorted(line.split(",")[column] for line in lines[1:]) == ["filtered", "measured"]
+    again = run_study(study, tmp_path / "out", workers=2)
+    assert again["skipped"] == 2 and (tmp_path / "out" / "cases.csv").read_text().splitlines() \
+        == lines
+
+
+def _group_gone(pgid: int, within: float) -> bool:
+    """Whether every process of the group has ended within ``within`` seconds."""
+    deadline = time.monotonic() + within
+    while time.monotonic() < deadline:
+        try:
+            os.killpg(pgid, 0)
+        except ProcessLookupError:
+            return True
+        time.sleep(0.05)
+    return False
+
+
+@pytest.mark.parametrize("how", ["ctrl-c to the group", "sigterm to the study"])
+def test_an_interrupted_study_stops_within_two_seconds_and_leaves_no_process(tmp_path, how):
+    """Ten cases of 30 s on two workers: once one has finished, Ctrl-C (SIGINT to the
+    process group) or SIGTERM to the study's process alone. The study exits 130 within
+    2 s saying that rerunning resumes, cases.csv holds the finished cases, no worker is
+    left, and the rerun runs only the rest."""
+    study = _study(tmp_path, '"sea.hs_m" = [0.5, 1.0, 1.5, 2.0, 2.5], seed = [1, 2]', 30.0)
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "seamujoco", "study", str(study), "--out",
+                             str(out), "--workers", "2"], start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and not list(out.glob("cases/*/summary.json")):
+        time.sleep(0.05)
+    time.sleep(0.5)
+    if how == "ctrl-c to the group":
+        os.killpg(proc.pid, signal.SIGINT)
+    else:
+        os.kill(proc.pid, signal.SIGTERM)
+    sent = time.monotonic()
+    _out, err = proc.communicate(timeout=30)
+    assert time.monotonic() - sent < 2.0, err
+    assert proc.returncode == 130, err
+    assert "resumes" in err and "Traceback" not in err, err
+    assert _group_gone(proc.pid, 2.0)
+    finished = [p for p in out.glob("cases/*/summary.json")
+                if json.loads(p.read_text())["status"] == "completed"]
+    assert 1 <= len(finished) < 10
+    assert len(_csv(out / "cases.csv")) == len(finished)
+    from seamujoco.study.spec import load_study
+
+    assert len(load_study(study)[1]) == 10
+
+
+def test_workers_are_refused_below_one_and_capped_at_the_cases(tmp_path, capsys):
+    from seamujoco.cli import main
+
+    study = _study(tmp_path, '"sea.hs_m" = [0.5]', 0.5)
+    for bad in ("0", "-1", "two"):
+        assert main(["study", str(study), "--out", str(tmp_path / "out"), "--workers", bad]) == 2
+        assert "--workers" in capsys.readouterr().err
+    assert main(["study", str(study), "--out", str(tmp_path / "out"), "--workers", "1000"]) == 0
+    assert "--workers 1000: 1 case to run, so 1 worker" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("address", ["not a url", "127.0.0.1:9"])
+def test_a_dask_address_that_does_not_answer_is_one_line_exit_2(tmp_path, capsys, address):
+    from seamujoco.cli import main
+
+    study = _study(tmp_path, '"sea.hs_m" = [0.5]', 0.5)
+    started = time.monotonic()
+    assert main(["study", str(study), "--out", str(tmp_path / "out"), "--dask", address]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--dask" in err, err
+    assert time.monotonic() - started < 20
+
+
+def test_a_study_that_is_a_folder_is_one_line_exit_2(tmp_path, capsys):
+    from seamujoco.cli import main
+
+    assert main(["study", str(tmp_path), "--out", str(tmp_path / "out")]) == 2
+    assert "is a folder" in capsys.readouterr().err

@@ -416,8 +416,8 @@ class CraneSpec(_Spec):
 
     base_point: Annotated[str, Field(max_length=100)] = "crane_base"
     """Name of the vessel's named point the crane stands on (vessel frame, m)."""
-    height_m: Range(0.0, 300.0, above=True) = 8.0
-    boom_length_m: Range(0.0, 300.0, above=True) = 5.0
+    height_m: Range(0.5, 300.0) = 8.0
+    boom_length_m: Range(0.5, 300.0) = 5.0
     slew_rad: Degrees = Field(-math.pi / 2, alias="slew_deg")  # defaults are stored as given: radians
     """Initial slew, anticlockwise from the vessel's x seen from above: -90 puts the boom over
     the starboard side, where the paper's crane base (y = -4.5 m) stands."""

@@ -42,7 +42,11 @@ class VesselSimulation:
             lift.add_seabed(spec, env.water_depth)
         if decorate is not None:  # visual additions (the renderer's sea surface, sky)
             decorate(spec)
-        self.model = spec.compile()
+        try:
+            self.model = spec.compile()
+        except ValueError as exc:  # geometry MuJoCo refuses: the scenario's, not ours
+            raise InputError("the scenario's model cannot be built: MuJoCo: "
+                             + " ".join(str(exc).split())) from None
         self.data = mujoco.MjData(self.model)
         self.handles = VesselHandles.resolve(self.model, list(vessel.spec.named_points))
         self.lift = None

@@ -13,12 +13,16 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
+import signal
+import sys
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import ProcessPoolExecutor, as_completed, wait
 from pathlib import Path
 
 import numpy as np
 
+from seamujoco.errors import InputError
 from seamujoco.outputs import write_csv
 from seamujoco.study import stats
 from seamujoco.study.simplified import simplified_method, tz_from_tp
@@ -92,9 +96,8 @@ def _finished(folder: Path, digest: str) -> dict | None:
 
 def run_study(path, out_dir, *, workers: int = 2, dask_address: str | None = None,
               progress: bool | None = None) -> dict:
-    """Run (or resume) a study; returns {"cases", "ran", "skipped", "seconds"}."""
-    import sys
-
+    """Run (or resume) a study; returns {"cases", "ran", "skipped", "seconds"}. Ctrl-C or
+    SIGTERM: raises StudyInterrupted once what finished is written."""
     from tqdm import tqdm
 
     from seamujoco.scenario.load import scenario_from_dict
@@ -119,33 +122,31 @@ def run_study(path, out_dir, *, workers: int = 2, dask_address: str | None = Non
             payloads.append((text, str(out / "cases" / case.name)))
     if progress is None:
         progress = sys.stderr.isatty()
+    if todo and not dask_address and workers > len(todo):
+        print(f"study: --workers {workers}: {len(todo)} case{'s' * (len(todo) > 1)} to run, "
+              f"so {len(todo)} worker{'s' * (len(todo) > 1)}", file=sys.stderr)
+        workers = len(todo)
     bar = tqdm(total=len(cases), initial=len(rows), unit="case", desc="study",
                disable=not progress)
     t0 = time.perf_counter()
+
+    def finished(case: Case, summary: dict) -> None:
+        if summary["status"] != "interrupted":  # an interrupted case runs again on resume
+            rows[case.index] = case_row(case, summary)
+        bar.update(1)
+
     try:
         if todo and dask_address:
-            from distributed import Client
-            from distributed import as_completed as dask_completed
-
-            with Client(dask_address) as client:
-                futures = {client.submit(run_case, *p, pure=False): c
-                           for p, c in zip(payloads, todo, strict=True)}
-                for future in dask_completed(futures):
-                    case = futures[future]
-                    rows[case.index] = case_row(case, future.result())
-                    bar.update(1)
+            _run_on_dask(dask_address, payloads, todo, finished)
         elif todo:
-            import multiprocessing
-
-            os.environ.setdefault("MUJOCO_GL", "osmesa")
-            with ProcessPoolExecutor(max(1, workers),
-                                     mp_context=multiprocessing.get_context("spawn")) as pool:
-                futures = {pool.submit(run_case, *p): c
-                           for p, c in zip(payloads, todo, strict=True)}
-                for future in as_completed(futures):
-                    case = futures[future]
-                    rows[case.index] = case_row(case, future.result())
-                    bar.update(1)
+            _run_local(workers, payloads, todo, finished)
+    except KeyboardInterrupt:
+        bar.close()
+        table = [rows[i] for i in sorted(rows)]
+        if table:
+            write_outputs(spec, cases, table, out)
+        raise StudyInterrupted(f"{len(rows)} of {len(cases)} cases done (in cases.csv); "
+                               "the same command resumes the study") from None
     finally:
         bar.close()
     seconds = time.perf_counter() - t0
@@ -155,7 +156,83 @@ def run_study(path, out_dir, *, workers: int = 2, dask_address: str | None = Non
             "seconds": seconds}
 
 
-def _columns(rows: list[dict]) -> dict[str, np.ndarray]:
+class StudyInterrupted(KeyboardInterrupt):
+    """Ctrl-C or SIGTERM during a study: what finished is written, the rest runs on resume."""
+
+
+def _worker_init(parent: int) -> None:
+    """A worker dies with its study: Linux sends it SIGTERM when the study's process ends,
+    however it ends (else an orphan would run on, and hold the pool's resource tracker)."""
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        ctypes.CDLL(None).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    if os.getppid() != parent:  # the study ended before the line above
+        os._exit(1)
+    # Ctrl-C reaches the whole process group: between cases a worker ignores it (no
+    # traceback from an idle worker) and the study stops it; a run in progress has its own
+    # handler and ends "interrupted"
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _run_local(workers: int, payloads, todo: list[Case], finished) -> None:
+    """The cases on a local pool of ``workers`` processes. On Ctrl-C or SIGTERM: no queued
+    case starts, the running ones are stopped (their runs end "interrupted") within about
+    a second, and no worker outlives the study."""
+    import multiprocessing
+
+    os.environ.setdefault("MUJOCO_GL", "osmesa")
+    pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=_worker_init, initargs=(os.getpid(),))
+    futures: dict = {}
+    try:
+        for p, c in zip(payloads, todo, strict=True):
+            futures[pool.submit(run_case, *p)] = c
+        for future in as_completed(futures):
+            finished(futures[future], future.result())
+    except KeyboardInterrupt:
+        processes = list(pool._processes.values())  # the pool has no public handle on them
+        pool.shutdown(wait=False, cancel_futures=True)
+        for proc in processes:
+            proc.terminate()  # SIGTERM: a run in progress stops at its next step
+        # a second for the stopped runs to write their "interrupted" summaries (a case
+        # folder without one is just as safe: it runs again on resume), then no worker
+        wait([f for f in futures if not f.cancelled()], timeout=1.0)
+        for proc in processes:
+            proc.kill()
+            proc.join(1.0)
+        raise
+    pool.shutdown(wait=True)
+
+
+_DASK_ADDRESS = re.compile(r"^(tcp|tls|ucx|inproc)://[^\s/]+$")
+
+
+def _run_on_dask(address: str, payloads, todo: list[Case], finished) -> None:
+    from distributed import Client
+    from distributed import as_completed as dask_completed
+
+    if "://" not in address:
+        address = "tcp://" + address
+    if not _DASK_ADDRESS.match(address):
+        raise InputError(f"--dask {address!r}: must be a scheduler address, tcp://HOST:PORT")
+    try:
+        client = Client(address, timeout="10s")
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise InputError(f"--dask {address}: no Dask scheduler answered within 10 s "
+                         f"({type(exc).__name__})") from None
+    with client:
+        futures = {client.submit(run_case, *p, pure=False): c
+                   for p, c in zip(payloads, todo, strict=True)}
+        try:
+            for future in dask_completed(futures):
+                finished(futures[future], future.result())
+        except KeyboardInterrupt:
+            client.cancel(list(futures))
+            raise
+
+
+def _columns(rows: list[dict]) -> dict[str, list]:
     names: list[str] = []
     for r in rows:
         names += [k for k in r if k not in names]
@@ -166,7 +243,7 @@ def _columns(rows: list[dict]) -> dict[str, np.ndarray]:
             values = [{"completed": 0.0, "unstable": 1.0, "failed": 2.0,
                        "interrupted": 3.0}.get(v, 4.0) for v in values]
             n = "status_code"
-        out[n] = np.array(values, float)
+        out[n] = values
     return out
 
 
