@@ -15,6 +15,7 @@ import threading
 from pathlib import Path
 
 from seamujoco.errors import InputError
+from seamujoco.interrupt import Interrupt
 
 
 def _sea_summary(env) -> dict:
@@ -433,14 +434,19 @@ def one_line(text: str) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    previous = None
+    previous = {}
+    handler = Interrupt()
     try:
         if threading.current_thread() is threading.main_thread():
             # SIGTERM ends a command as Ctrl-C does ("interrupted", exit 130); a run and a
             # study install their own handlers to stop cleanly and write what they have
-            previous = signal.signal(signal.SIGTERM, signal.default_int_handler)
+            previous = {sig: signal.signal(sig, handler)
+                        for sig in (signal.SIGINT, signal.SIGTERM)}
         args = build_parser().parse_args(argv)
-        return args.func(args)
+        code = args.func(args)
+        if handler.received:  # came while a module was imported, and was held till now
+            raise KeyboardInterrupt
+        return code
     except InputError as exc:
         print(f"seamujoco: error: {one_line(exc)}", file=sys.stderr)
         return InputError.exit_code
@@ -451,11 +457,14 @@ def main(argv: list[str] | None = None) -> int:
         sys.stdout = open(os.devnull, "w")
         return 0
     except Exception as exc:  # a defect of ours: one line, the traceback on request
+        if handler.received:  # an interrupt broke an import ("initialization failed")
+            print("seamujoco: interrupted", file=sys.stderr)
+            return 130
         if os.environ.get("SEAMUJOCO_TRACEBACK"):
             raise
         print(f"seamujoco: internal error: {one_line(f'{type(exc).__name__}: {exc}')} "
               "(a defect: please report it; SEAMUJOCO_TRACEBACK=1 shows where)", file=sys.stderr)
         return 1
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)

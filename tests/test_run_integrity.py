@@ -157,13 +157,13 @@ def test_kill_9_during_a_forced_run_never_leaves_a_mixed_folder(tmp_path, moment
 
 
 def test_bad_input_found_while_building_leaves_the_old_run_whole(tmp_path):
-    """A scenario whose payload weighs more than the vessel displaces is refused after the
+    """A scenario whose lifting system weighs more than the vessel is refused after the
     folder check: the forced run must not have removed the run that is there."""
     out = tmp_path / "out"
     assert seamujoco.run(_scenario(tmp_path, "duration_s = 0.2\n"), out,
                          plots=False).status == "completed"
     before = {p.name: p.read_bytes() for p in out.glob("*.csv")}
-    heavy = _scenario(tmp_path, "duration_s = 0.2\n[payload]\nmass_kg = 1.0e9\n", "heavy.toml")
+    heavy = _scenario(tmp_path, "duration_s = 0.2\n[cable]\nhook_mass_kg = 1.0e6\n", "heavy.toml")
     code = subprocess.run([sys.executable, "-m", "seamujoco", "run", str(heavy), "--out", str(out),
                            "--force"], capture_output=True, text=True)
     assert code.returncode == 2, code.stderr
@@ -171,3 +171,33 @@ def test_bad_input_found_while_building_leaves_the_old_run_whole(tmp_path):
     assert (out / "summary.json").exists()
     assert {p.name: p.read_bytes() for p in out.glob("*.csv")} == before
     assert os.path.exists(out / "replay.npz")
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_at_any_moment_of_a_forced_run_is_exit_130_and_never_a_mixed_folder(
+        tmp_path, signum):
+    """Ctrl-C or SIGTERM from the first instant (imports, loading, building) to the
+    stepping: exit 130, "interrupted" on stderr without a traceback, and the folder holds
+    the old run whole or the new one marked interrupted (never lost in an import's callback:
+    the run does not go on to complete)."""
+    old = _scenario(tmp_path, "duration_s = 1.0\n", "old.toml")
+    new = _scenario(tmp_path, "duration_s = 60.0\nseed = 11\n", "new.toml")
+    out = tmp_path / "out"
+    assert seamujoco.run(old, out, plots=False).status == "completed"
+    old_files = _files(out)
+    new_digest = scenario_digest(seamujoco.load_scenario(new))
+    for delay in (0.05, 0.15, 0.3, 0.6, 1.0, 1.6, 2.5):
+        proc = subprocess.Popen([sys.executable, "-m", "seamujoco", "run", str(new), "--out",
+                                 str(out), "--force", "--no-plots"], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+        time.sleep(delay)
+        proc.send_signal(signum)
+        _out, err = proc.communicate(timeout=120)
+        assert proc.returncode == 130, (delay, err)
+        assert "interrupted" in err and "Traceback" not in err and "Exception" not in err, err
+        summary = out / "summary.json"
+        if summary.exists() and summary.read_bytes() != old_files["summary.json"]:
+            assert json.loads(summary.read_text())["status"] == "interrupted"
+        _folder_is_finished_or_unfinished(out, old_files, new_digest)
+        if summary.exists() and summary.read_bytes() != old_files["summary.json"]:
+            break  # the old run is replaced: later moments would test nothing new

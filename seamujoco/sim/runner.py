@@ -25,6 +25,7 @@ from seamujoco.environment import Environment
 from seamujoco.errors import InputError
 from seamujoco.hydro import _lift_kernel
 from seamujoco.hydro.vessel import vessel_data
+from seamujoco.interrupt import pending
 from seamujoco.model import lift
 from seamujoco.scenario.schema import Scenario, parse_condition, to_input_dict
 from seamujoco.sim.dp_loop import DPSimulation
@@ -337,6 +338,8 @@ def run(scenario: Scenario, out_dir, *, force: bool = False, progress: bool | No
             previous[sig] = signal.signal(sig, on_signal)
         except ValueError:  # not the main thread: no handlers
             pass
+        else:
+            stop["signal"] = stop["signal"] or pending(previous[sig])
     try:
         # a diverging state is caught and reported as "unstable": numpy's warnings on its
         # non-finite values would only be noise on stderr
@@ -369,6 +372,8 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
     m, d, loads = sim.model, sim.data, sim.lift
     declarations = [sim.loads.declaration, loads.declaration]
     fingerprint = env.fingerprint()
+    if stop["signal"]:  # interrupted before a step: the folder is left as it was
+        raise KeyboardInterrupt
     _prepare_folder(out_dir)  # only now: bad input found while building leaves it untouched
 
     steps = round(sc.duration_s / dt)
@@ -420,13 +425,12 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
             done = k + 1
             if driver.stop:
                 break
-        if failure is None:
-            if _was_reset(d) or not (math.isfinite(d.qpos.sum())
-                                     and math.isfinite(d.qvel.sum())):
-                status, failure = "unstable", _divergence(m, d, d.time, log)
-                done -= 1
-            else:
-                dp.observe(done)  # the controller's row at the last instant, as the others
+        if failure is None and (_was_reset(d) or not (math.isfinite(d.qpos.sum())
+                                                      and math.isfinite(d.qvel.sum()))):
+            status, failure = "unstable", _divergence(m, d, d.time, log)
+            done -= 1
+        if status in ("completed", "interrupted"):
+            dp.observe(done)  # the controller's row at the last instant, as the others
     finally:
         bar.close()
     cpu, wall = time.process_time() - cpu0, time.perf_counter() - wall0

@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from seamujoco.errors import InputError
+from seamujoco.interrupt import pending
 from seamujoco.outputs import write_csv
 from seamujoco.study import stats
 from seamujoco.study.simplified import simplified_method, tz_from_tp
@@ -108,12 +109,13 @@ def run_study(path, out_dir, *, workers: int = 2, dask_address: str | None = Non
     out = Path(out_dir)
     (out / "cases").mkdir(parents=True, exist_ok=True)
     rows: dict[int, dict] = {}
-    todo, payloads = [], []
+    todo, payloads, digests = [], [], {}
     for case in cases:
         # the case as a worker will rebuild it from JSON (degrees <-> radians may move a
         # last bit): its digest is what the worker's summary records
         text = json.dumps(to_input_dict(case.scenario), default=str)
-        digest = scenario_digest(scenario_from_dict(json.loads(text), case.name))
+        digest = digests[case.index] = scenario_digest(scenario_from_dict(json.loads(text),
+                                                                          case.name))
         done = _finished(out / "cases" / case.name, digest)
         if done is not None:
             rows[case.index] = case_row(case, done)
@@ -136,12 +138,18 @@ def run_study(path, out_dir, *, workers: int = 2, dask_address: str | None = Non
         bar.update(1)
 
     try:
+        if pending():  # Ctrl-C while loading, swallowed by an import: nothing runs
+            raise KeyboardInterrupt
         if todo and dask_address:
             _run_on_dask(dask_address, payloads, todo, finished)
         elif todo:
             _run_local(workers, payloads, todo, finished)
     except KeyboardInterrupt:
         bar.close()
+        for case in todo:  # what finished, as a resume will find it (also while stopping)
+            done = _finished(out / "cases" / case.name, digests[case.index])
+            if done is not None:
+                rows[case.index] = case_row(case, done)
         table = [rows[i] for i in sorted(rows)]
         if table:
             write_outputs(spec, cases, table, out)
