@@ -286,6 +286,65 @@ def overlay(image: np.ndarray, text: str) -> np.ndarray:
     return np.asarray(pil)
 
 
+MAX_SIDE = 4096
+"""The largest frame width or height drawn (4K; an off-screen buffer of 100 000 px fails)."""
+
+
+def _check_options(options: RenderOptions, out: Path) -> None:
+    if options.camera not in CAMERAS:
+        raise InputError(f"--camera: {options.camera!r} is not one of {', '.join(CAMERAS)}")
+    for key in ("width", "height"):
+        value = getattr(options, key)
+        if not 16 <= value <= MAX_SIDE or value % 16:
+            raise InputError(f"--{key} = {value}: must be a multiple of 16 (H.264) from 16 to "
+                             f"{MAX_SIDE}")
+    if not (math.isfinite(options.fps) and 1 <= options.fps <= 240):
+        raise InputError(f"--fps = {options.fps}: must be within [1, 240] frames per second")
+    if not (math.isfinite(options.speedup) and 0 < options.speedup <= 1000):
+        raise InputError(f"--speedup = {options.speedup}: must be within (0, 1000]")
+    for key in ("start", "end"):
+        value = getattr(options, key)
+        if value is not None and not math.isfinite(value):
+            raise InputError(f"--{key} = {value}: must be a time in seconds")
+    if out.is_dir() or out.suffix.lower() != ".mp4":
+        raise InputError(f"--out {out}: must name an .mp4 file (not a folder)")
+
+
+def check_recorded_run(run_dir: Path) -> np.ndarray:
+    """The recorded times (s) of a run folder, after checking that what the renderer reads
+    is there and whole: scenario.json valid, environment.json matching its fingerprint,
+    replay.npz a plain (no pickle) archive whose arrays agree in length with finite poses,
+    and the CSVs readable. One-line InputError otherwise."""
+    from seamujoco.environment import Environment
+    from seamujoco.scenario.load import scenario_from_dict
+
+    for name in ("scenario.json", "environment.json", "replay.npz", "payload.csv", "crane.csv"):
+        if not (run_dir / name).is_file():
+            raise InputError(f"render: {run_dir} holds no recorded run ({name} missing)")
+    try:
+        scenario_from_dict(json.loads((run_dir / "scenario.json").read_text()), "scenario.json")
+        Environment.from_dict(json.loads((run_dir / "environment.json").read_text()))
+    except InputError as exc:
+        raise InputError(f"render: {run_dir}: {exc}") from None
+    except (ValueError, KeyError, TypeError, UnicodeDecodeError) as exc:
+        raise InputError(f"render: {run_dir}: scenario.json or environment.json is not as the "
+                         f"run wrote it ({type(exc).__name__}: {exc})") from None
+    try:
+        with np.load(run_dir / "replay.npz", allow_pickle=False) as replay:
+            times, qpos = replay["time_s"], replay["qpos"]
+            lengths = replay["wire_length_m"]
+        payload, crane = read_csv(run_dir / "payload.csv"), read_csv(run_dir / "crane.csv")
+    except Exception as exc:  # numpy and zipfile raise many kinds on a damaged archive
+        raise InputError(f"render: {run_dir}: replay.npz or a CSV is damaged "
+                         f"({type(exc).__name__}: {exc})") from None
+    rows = {len(times), len(qpos), len(lengths), len(payload["time_s"]), len(crane["time_s"])}
+    if (len(rows) != 1 or len(times) < 2 or qpos.ndim != 2 or not np.isfinite(qpos).all()
+            or not np.all(np.diff(times) > 0)):
+        raise InputError(f"render: {run_dir}: replay.npz does not hold a recorded run "
+                         "(rows of unequal length, non-finite poses or times out of order)")
+    return times
+
+
 def frame_times(start: float, end: float, fps: float, speedup: float) -> np.ndarray:
     """Simulated times of the frames: (end - start) x fps / speedup frames from start."""
     count = round(float((end - start) * fps / speedup))
@@ -318,27 +377,23 @@ def render(run_dir, out, options: RenderOptions | None = None, progress: bool | 
 
     options = options or RenderOptions()
     run_dir, out = Path(run_dir), Path(out)
-    for name in ("scenario.json", "environment.json", "replay.npz", "payload.csv", "crane.csv"):
-        if not (run_dir / name).is_file():
-            raise InputError(f"render: {run_dir} holds no recorded run ({name} missing)")
-    if options.camera not in CAMERAS:
-        raise InputError(f"--camera: {options.camera!r} is not one of {', '.join(CAMERAS)}")
-    for key in ("width", "height"):
-        value = getattr(options, key)
-        if value < 16 or value % 16:
-            raise InputError(f"--{key}: {value} must be a positive multiple of 16 (H.264)")
-    if options.fps <= 0 or options.speedup <= 0:
-        raise InputError("--fps and --speedup: must be greater than 0")
+    _check_options(options, out)
+    recorded = check_recorded_run(run_dir)
     check_gl()
-    recorded = np.load(run_dir / "replay.npz")["time_s"]
     start = recorded[0] if options.start is None else options.start
     end = recorded[-1] if options.end is None else options.end
     if not recorded[0] <= start < end <= recorded[-1] + 1e-9:
         raise InputError(f"--start/--end: the window [{start:g}, {end:g}] s must lie within "
                          f"the recorded [{recorded[0]:g}, {recorded[-1]:g}] s")
     times = frame_times(start, end, options.fps, options.speedup)
+    if not len(times):
+        raise InputError(f"--start/--end: the window [{start:g}, {end:g}] s holds no frame at "
+                         f"--fps {options.fps:g} and --speedup {options.speedup:g}")
     chunks = [times[i:i + 15] for i in range(0, len(times), 15)]
-    out.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"--out {out}: cannot be written ({exc.strerror})") from None
     tmp = out.with_name(out.stem + ".part.mp4")
     if progress is None:
         progress = sys.stderr.isatty()
@@ -347,6 +402,7 @@ def render(run_dir, out, options: RenderOptions | None = None, progress: bool | 
     bar = tqdm(total=len(times), unit="frame", desc=f"rendering {out.name}", disable=not progress)
     t0 = time.perf_counter()
     first = None  # (time, frames) when the first frames were written: start-up done
+    written = False
     writer = imageio.get_writer(tmp, fps=options.fps, codec="libx264", pixelformat="yuv420p",
                                 macro_block_size=16, ffmpeg_log_level="error",
                                 output_params=["-preset", "veryfast", "-crf", "23"])
@@ -373,9 +429,12 @@ def render(run_dir, out, options: RenderOptions | None = None, progress: bool | 
                     bar.update(len(chunk))
             finally:
                 _WORKER.pop("scene").close()
+        written = True
     finally:
         writer.close()
         bar.close()
+        if not written:
+            tmp.unlink(missing_ok=True)  # no half video left beside the wanted one
     os.replace(tmp, out)
     end_time = time.perf_counter()
     seconds = end_time - t0

@@ -100,3 +100,60 @@ def test_run_with_render_writes_the_video(tmp_path):
     assert main(["run", str(short), "--out", str(out), "--no-plots", "--render", "--width",
                  "320", "--height", "240", "--fps", "10", "--workers", "1"]) == 0
     assert imageio.get_reader(out / "render.mp4").count_frames() == 20
+
+
+def _damaged(run_dir: Path, tmp_path: Path, damage: str) -> Path:
+    """A copy of the recorded run with one file damaged."""
+    import shutil
+
+    copy = tmp_path / "run"
+    shutil.copytree(run_dir, copy)
+    replay = copy / "replay.npz"
+    if damage == "truncated replay":
+        replay.write_bytes(replay.read_bytes()[:1000])
+    elif damage == "empty replay":
+        replay.write_bytes(b"")
+    elif damage == "object replay":  # a pickle inside: never loaded
+        np.savez(replay, time_s=np.array([0.0, 0.1]), qpos=np.array([{"a": 1}, {"b": 2}]),
+                 wire_length_m=np.array([1.0, 1.0]))
+    elif damage == "tampered environment":
+        env = json.loads((copy / "environment.json").read_text())
+        env["constants"]["g"] = 9.8
+        (copy / "environment.json").write_text(json.dumps(env))
+    elif damage == "tampered scenario":
+        (copy / "scenario.json").write_text("{not json")
+    return copy
+
+
+@pytest.mark.parametrize("args, expected", [
+    (["--fps", "nan"], "--fps = nan"), (["--speedup", "inf"], "--speedup = inf"),
+    (["--fps", "0"], "--fps = 0"), (["--width", "100000"], "--width = 100000"),
+    (["--start", "3.0", "--end", "3.01"], "holds no frame"),
+    (["--start", "nan"], "--start = nan"),
+])
+def test_bad_render_options_are_one_line_exit_2(run_dir, tmp_path, capsys, args, expected):
+    out = tmp_path / "x.mp4"
+    assert main(["render", str(run_dir), "--out", str(out), *args]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and expected in err, err
+    assert not list(tmp_path.iterdir())  # nothing written, no .part.mp4
+
+
+@pytest.mark.parametrize("where", ["/", "folder"])
+def test_an_out_that_is_a_folder_is_refused(run_dir, tmp_path, capsys, where):
+    out = "/" if where == "/" else str(tmp_path)
+    assert main(["render", str(run_dir), "--out", out]) == 2
+    assert "must name an .mp4 file" in capsys.readouterr().err
+    assert not list(tmp_path.glob("*.part.mp4"))
+
+
+@pytest.mark.parametrize("damage", ["truncated replay", "empty replay", "object replay",
+                                    "tampered environment", "tampered scenario"])
+def test_a_damaged_run_folder_is_one_line_exit_2(run_dir, tmp_path, capsys, damage):
+    copy = _damaged(run_dir, tmp_path, damage)
+    assert main(["render", str(copy), "--out", str(tmp_path / "x.mp4")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "render:" in err and "Traceback" not in err, err
+    if damage == "tampered environment":
+        assert "does not match its fingerprint" in err
+    assert not (tmp_path / "x.mp4").exists()
