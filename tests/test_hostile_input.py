@@ -223,3 +223,18 @@ def test_a_title_is_text_not_mathtext(tmp_path):
     assert (tmp_path / "run" / "plots" / "positions.png").is_file()
     summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert summary["status"] == "completed" and summary["title"] == "cost $\\frac{1"
+
+
+def test_kernels_compile_where_numba_has_nowhere_to_cache():
+    """A function whose file numba cannot keep a cache for (none on disk here; a read-only
+    install with no writable home is the same to numba): numba's cache=True refuses it,
+    cached_njit compiles it all the same."""
+    from numba import njit
+
+    from seamujoco._compiled import cached_njit
+
+    namespace: dict = {}
+    exec(compile("def twice(x):\n    return 2.0 * x\n", "<no file>", "exec"), namespace)
+    with pytest.raises(RuntimeError, match="cannot cache"):
+        njit(cache=True)(namespace["twice"])
+    assert cached_njit()(namespace["twice"])(1.5) == 3.0

@@ -15,6 +15,8 @@ import math
 import numpy as np
 from numba import njit
 
+from seamujoco._compiled import cached_njit
+
 # pi/2 split into three parts whose products with n < 2^20 are exact (fdlibm e_rem_pio2).
 _PIO2_1 = 1.57079632673412561417e00
 _PIO2_2 = 6.07710050630396597660e-11
@@ -61,7 +63,7 @@ def _exp_nonpositive(x, pow2_neg):
     return p * pow2_neg[np.int64(-n)]
 
 
-@njit(cache=True, fastmath={"contract"})
+@cached_njit(fastmath={"contract"})
 def elevation_kernel(x, y, t, amp, omega, kx, ky, phase, out):
     """zeta_i = sum_j a_j sin(omega_j t - kx_j x_i - ky_j y_i - eps_j), into out (N,)."""
     n = x.shape[0]
@@ -75,7 +77,7 @@ def elevation_kernel(x, y, t, amp, omega, kx, ky, phase, out):
             out[i] += a * s
 
 
-@njit(cache=True, fastmath={"contract"})
+@cached_njit(fastmath={"contract"})
 def kinematics_kernel(
     points, t, amp, omega, kx, ky, k, phase, depth, wheeler, rho_g,
     zeta, vel, acc, pres, sin_buf, cos_buf,

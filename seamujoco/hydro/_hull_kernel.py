@@ -8,8 +8,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from seamujoco._compiled import cached_njit
 from seamujoco.environment._airy_kernels import _sincos
 
 PARAMS = ("buoyancy", "cob_x", "cob_y", "cob_z", "b44", "b44q", "length",
@@ -19,7 +19,7 @@ PARAMS = ("buoyancy", "cob_x", "cob_y", "cob_z", "b44", "b44q", "length",
           "current_cx", "current_cy", "current_cn")
 
 
-@njit(cache=True)
+@cached_njit()
 def _coefficients(alpha, cx, cy, cn, table):
     if table.shape[0] == 0:
         return cx * math.cos(alpha), cy * math.sin(alpha), cn * math.sin(2.0 * alpha)
@@ -37,7 +37,7 @@ def _coefficients(alpha, cx, cy, cn, table):
     return 0.0, 0.0, 0.0
 
 
-@njit(cache=True)
+@cached_njit()
 def _flow(rho, u, v, frontal, lateral, length, cx, cy, cn, table):
     q = 0.5 * rho * (u * u + v * v)
     if q == 0.0:
@@ -46,7 +46,7 @@ def _flow(rho, u, v, frontal, lateral, length, cx, cy, cn, table):
     return q * frontal * kx, q * lateral * ky, q * lateral * length * kn
 
 
-@njit(cache=True, fastmath={"contract"})
+@cached_njit(fastmath={"contract"})
 def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, gust, wind_table, current_table,
                       rad_c, rad_ad, rad_bd, state, new_state, tau):
     """tau (6,) in seakeeping axes about O; advances the radiation state (state -> new_state).
@@ -120,7 +120,7 @@ def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, gust, wind
     tau[3] -= p[4] * nu[3] + p[5] * abs(nu[3]) * nu[3]
 
 
-@njit(cache=True)
+@cached_njit()
 def seakeeping_jacobian(c, s, rot, j):
     """J = diag(S^T, S^T R) into j (6, 6): free-joint velocity (v world, omega body) to the
     velocity in seakeeping axes S = Rz(psi_s), c = cos psi_s, s = sin psi_s."""
@@ -132,7 +132,7 @@ def seakeeping_jacobian(c, s, rot, j):
         j[5, 3 + k] = rot[2, k]
 
 
-@njit(cache=True)
+@cached_njit()
 def add_added_mass(mass_matrix, m_index, m_rows, m_cols, added, j):
     """M[index] += (J^T A J)[rows, cols]: the lower triangle of the free joint's block."""
     aj = added @ j
@@ -144,7 +144,7 @@ def add_added_mass(mass_matrix, m_index, m_rows, m_cols, added, j):
         mass_matrix[m_index[n]] += acc
 
 
-@njit(cache=True, fastmath={"contract"})
+@cached_njit(fastmath={"contract"})
 def vessel_step_kernel(t, gain, xpos, xmat, qvel, mass_matrix, m_index, m_rows, m_cols, added,
                        slow, p, kwp, waves, xre, xim, gust, wind_table, current_table, rad_c,
                        rad_ad, rad_bd, state, new_state, tau, external, body_external, qfrc):

@@ -18,8 +18,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from seamujoco._compiled import cached_njit
 from seamujoco.environment._airy_kernels import _sincos, kinematics_kernel
 from seamujoco.hydro.payload import drag_force, splash_forces, submerged_box, wave_inertia_force
 
@@ -37,7 +37,7 @@ OUTPUTS = ("submerged_volume_m3", "submerged_fraction", "depth_m", "lowest_depth
 OUTPUT_INDEX = {name: i for i, name in enumerate(OUTPUTS)}
 
 
-@njit(cache=True, inline="always")
+@cached_njit(inline="always")
 def _point_velocity(cvel, subtree_com, rootid, body, x, y, z):
     """World velocity of point (x, y, z) fixed to ``body``: v_c + omega x (p - c), MuJoCo's
     cvel being (omega, v) at the subtree centre of mass of the body's root."""
@@ -48,7 +48,7 @@ def _point_velocity(cvel, subtree_com, rootid, body, x, y, z):
             w[5] + w[0] * dy - w[1] * dx)
 
 
-@njit(cache=True, inline="always")
+@cached_njit(inline="always")
 def _current(table, z0, dz, z):
     n = table.shape[0]
     s = (z - z0) / dz
@@ -61,7 +61,7 @@ def _current(table, z0, dz, z):
     return ((1 - f) * table[i, 1] + f * table[i + 1, 1], (1 - f) * table[i, 2] + f * table[i + 1, 2])
 
 
-@njit(cache=True, inline="always")
+@cached_njit(inline="always")
 def _wind_speed(mean, amp, series, dz, z):
     if not z > 0.0:  # also NaN
         return 0.0
@@ -77,7 +77,7 @@ def _wind_speed(mean, amp, series, dz, z):
     return u
 
 
-@njit(cache=True, fastmath={"contract"})
+@cached_njit(fastmath={"contract"})
 def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, wire, xpos, xmat,
                       xipos, cvel, subtree_com, rootid, xfrc, mass_matrix, am_index, qpos, qvel,
                       qfrc_applied, slide_qpos, slide_dof, out):
@@ -202,13 +202,13 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     out[11], out[12], out[13], out[14] = slam, exit_force, added, zeta0
 
 
-@njit(cache=True)
+@cached_njit()
 def wire_force(stiffness, damping, stretch, rate):
     """Tension (N) of the wire rope: T = max(k s + c s', 0), s the stretch (m), s' its rate."""
     return max(stiffness * stretch + damping * rate, 0.0)
 
 
-@njit(cache=True)
+@cached_njit()
 def set_wire_length_kernel(length, segments, mass_per_length, radius, wire, hook, slide_qpos,
                            body_pos, body_mass, body_ipos, body_inertia, qpos):
     """The winch between two steps (see seamujoco.model.lift.set_wire_length): every link

@@ -39,7 +39,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+
+from seamujoco._compiled import cached_njit
 
 # unit box corners (index 4 x + 2 y + z over {0, 1}) and its outward-oriented triangles
 _UNIT_BOX_VERTICES = np.array([[x, y, z] for x in (-0.5, 0.5) for y in (-0.5, 0.5)
@@ -65,7 +66,7 @@ class Submergence:
     lowest_depth: float
 
 
-@njit(cache=True, inline="always")
+@cached_njit(inline="always")
 def _add_triangle_moments(a, b, c, acc):
     """Adds int z n_z dS, int x z n_z dS, int y z n_z dS, int z^2/2 n_z dS over the triangle
     (a, b, c) to acc (4,): exact for flat triangles (seamujoco.hydro.hydrostatics)."""
@@ -80,7 +81,7 @@ def _add_triangle_moments(a, b, c, acc):
     acc[3] += 0.5 * (szz + tz * tz) / 12.0 * nz
 
 
-@njit(cache=True)
+@cached_njit()
 def submerged_box(centre, rotation, size, zeta0, slope_x, slope_y, centroid):
     """Volume (m^3) below the plane z = zeta0 + s_x (x - x_c) + s_y (y - y_c) of a box at
     ``centre`` (3,), rotation (3, 3) body to world, edge lengths size (3,); its centroid into
@@ -149,7 +150,7 @@ def box_submergence(centre: np.ndarray, rotation: np.ndarray, size: np.ndarray, 
     return Submergence(volume, centroid, min(volume / float(np.prod(size)), 1.0), lowest)
 
 
-@njit(cache=True)
+@cached_njit()
 def drag_force(rho, coefficients, areas, fraction, relative_velocity, rotation):
     """Quadratic drag (3,) world, per body axis: 1/2 rho C_d,i A_i f |v_r,i| v_r,i.
 
@@ -160,14 +161,14 @@ def drag_force(rho, coefficients, areas, fraction, relative_velocity, rotation):
     return rotation @ fb
 
 
-@njit(cache=True)
+@cached_njit()
 def wave_inertia_force(rho, added_mass_coefficient, submerged_volume, fluid_acceleration):
     """Froude-Krylov + diffraction force (3,): rho V_sub (1 + C_a) du/dt (paper eq. 6, the
     Froude-Krylov part, with the diffraction term of Morison's equation)."""
     return rho * submerged_volume * (1.0 + added_mass_coefficient) * fluid_acceleration
 
 
-@njit(cache=True)
+@cached_njit()
 def splash_forces(rho, slamming_coefficient, exit_coefficient, bottom_area,
                   relative_vertical_velocity, lowest_depth, slam_depth):
     """(slamming, exit) vertical forces (N, upwards positive) while the lowest point is between

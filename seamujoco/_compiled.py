@@ -1,0 +1,24 @@
+"""numba's ``njit`` with its on-disk cache wherever one can be kept.
+
+numba keeps compiled kernels beside the package (its ``__pycache__``) and, where that folder
+is not writable (a system install), in the user's cache folder (~/.cache/numba or
+NUMBA_CACHE_DIR). Where neither can be written (a read-only install run with no writable
+home), numba refuses ``cache=True`` at import; the kernels are then compiled in each process
+instead, which costs seconds, not the run.
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+
+def cached_njit(**options):
+    """``numba.njit(cache=True, **options)``, or without the cache when there is nowhere
+    to keep one."""
+    def decorate(function):
+        try:
+            return njit(cache=True, **options)(function)
+        except RuntimeError:  # "cannot cache function ...: no locator available"
+            return njit(**options)(function)
+
+    return decorate
