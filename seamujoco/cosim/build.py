@@ -1,5 +1,6 @@
-"""Building seamujoco's FMUs (FMI 2.0 co-simulation, pythonfmu's runtime) and the OSP files
-that connect them.
+"""Building seamujoco's FMUs (FMI 2.0 co-simulation, pythonfmu's runtime; the environment
+also as FMI 3.0 with array ports, pythonfmu3's runtime, see :mod:`seamujoco.cosim.fmi3`) and
+the OSP files that connect them.
 
 An FMU is a zip: ``modelDescription.xml`` (written here from the slave's ports, with units,
 descriptions and ModelStructure/InitialUnknowns), ``binaries/linux64/<model>.so``
@@ -173,6 +174,8 @@ def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str], fmi: 
     """Write the FMU of ``kind`` ("environment", "vessel", "lift") to ``out`` with
     ``config`` (cosim.json) and ``payload`` (resource file name -> text), for FMI ``fmi``
     (2, or 3 for the environment); returns it."""
+    if fmi == 3 and kind != "environment":
+        raise InputError(f"seamujoco fmu {kind}: FMI 3 is offered for the environment only")
     runtime = _runtime(fmi)
     # the loader module is named after the model, and a process that has imported the
     # FMI 2 one would hand it to pythonfmu3 again: FMI 3 models have names of their own

@@ -145,7 +145,6 @@ def run_study(path, out_dir, *, workers: int = 2, dask_address: str | None = Non
         elif todo:
             _run_local(workers, payloads, todo, finished)
     except KeyboardInterrupt:
-        bar.close()
         for case in todo:  # what finished, as a resume will find it (also while stopping)
             done = _finished(out / "cases" / case.name, digests[case.index])
             if done is not None:
