@@ -14,6 +14,8 @@ import tempfile
 import time
 from pathlib import Path
 
+import yardstick
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -50,3 +52,4 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
+    print(yardstick.report())  # this machine against the one of the goals

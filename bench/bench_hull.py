@@ -15,6 +15,7 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
+import yardstick
 from _timing import best_us
 
 from seamujoco import Environment, load_scenario
@@ -55,3 +56,4 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
+    print(yardstick.report())  # this machine against the one of the goals

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import yardstick
 from _timing import best_us
 
 from seamujoco import Environment
@@ -60,3 +61,4 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
+    print(yardstick.report())  # this machine against the one of the goals

@@ -16,6 +16,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import mujoco
+import yardstick
 from _timing import best_us, step_from_state_us
 
 from seamujoco import Environment, load_scenario
@@ -53,3 +54,4 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
+    print(yardstick.report())  # this machine against the one of the goals

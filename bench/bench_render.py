@@ -17,6 +17,8 @@ from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "osmesa")
 
+import yardstick
+
 from seamujoco import run
 from seamujoco.render import RenderOptions, render
 
@@ -40,3 +42,4 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
+    print(yardstick.report())  # this machine against the one of the goals

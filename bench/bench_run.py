@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 import mujoco
+import yardstick
 from _timing import step_from_state_us
 
 from seamujoco import Environment, load_scenario
@@ -57,3 +58,4 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
+    print(yardstick.report())  # this machine against the one of the goals

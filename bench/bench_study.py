@@ -14,6 +14,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+import yardstick
+
 from seamujoco.study.runner import run_study
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -40,3 +42,4 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
+    print(yardstick.report())  # this machine against the one of the goals
