@@ -16,11 +16,15 @@ install: $(BIN)/python gl
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[dev,cosim]'
 
-# OSMesa, the off-screen OpenGL of the renders (Debian package libosmesa6)
+# OSMesa, the off-screen OpenGL of the renders (Debian package libosmesa6): said before it
+# is installed, nothing already there upgraded, the package lists refreshed only if needed
 gl:
-	@ldconfig -p | grep -q libOSMesa || { command -v apt-get >/dev/null && \
-	  { [ "$$(id -u)" = 0 ] && apt-get install -y -q libosmesa6 >/dev/null || \
-	    sudo apt-get install -y -q libosmesa6 >/dev/null; } ; } || \
+	@ldconfig -p | grep -q libOSMesa || { command -v apt-get >/dev/null && { \
+	  sudo=$$([ "$$(id -u)" = 0 ] || echo sudo); \
+	  echo "installing libosmesa6 (off-screen OpenGL for the renders) with apt-get"; \
+	  $$sudo apt-get install -y -q --no-upgrade libosmesa6 >/dev/null 2>&1 || \
+	  { $$sudo apt-get update -q >/dev/null && \
+	    $$sudo apt-get install -y -q --no-upgrade libosmesa6 >/dev/null; }; }; } || \
 	  echo "note: install libosmesa6 for the renders (MUJOCO_GL=osmesa)"
 
 demo: install

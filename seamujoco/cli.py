@@ -218,6 +218,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
 def _failure_line(status: str, failure: dict) -> str:
     """A run's failure in one line: when, what, where."""
     f = dict(failure)
+    if "signal" in f:
+        return (f"interrupted by {f['signal']} at t = {f.get('time_s', 0.0):.3f} s simulated: "
+                "what was computed up to then is written")
     when = f" at t = {f.pop('time_s'):.3f} s" if "time_s" in f else ""
     reason = f.pop("reason", f.pop("signal", ""))
     rest = ", ".join(f"{k} {v}" for k, v in f.items())
@@ -245,11 +248,14 @@ def _cmd_render(args: argparse.Namespace) -> int:
 
 
 def _add_render_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--width", type=int, default=640)
-    p.add_argument("--height", type=int, default=480)
-    p.add_argument("--fps", type=float, default=30.0, help="frames per second of the video")
-    p.add_argument("--start", type=float, help="first simulated second (default: the start)")
-    p.add_argument("--end", type=float, help="last simulated second (default: the end)")
+    p.add_argument("--width", type=int, default=640,
+                   help="frame width, pixels (a multiple of 16, at most 4096)")
+    p.add_argument("--height", type=int, default=480,
+                   help="frame height, pixels (a multiple of 16, at most 4096)")
+    p.add_argument("--fps", type=float, default=30.0,
+                   help="frames per second of the video (1 to 240)")
+    p.add_argument("--start", type=float, help="first simulated second, s (default: the start)")
+    p.add_argument("--end", type=float, help="last simulated second, s (default: the end)")
     p.add_argument("--camera", default="overview", help="overview, follow or underwater")
     p.add_argument("--speedup", type=float, default=1.0,
                    help="simulated seconds per video second")
@@ -327,7 +333,22 @@ def _seed(text: str) -> int:
     return value
 
 
+class _HelpFormatter(argparse.HelpFormatter):
+    """Every option's help ends with its default, unless it says it itself."""
+
+    def _get_help_string(self, action) -> str:
+        text = action.help or ""
+        if (action.option_strings and action.default not in (None, False, argparse.SUPPRESS)
+                and "default" not in text):
+            text += " (default: %(default)s)"
+        return text
+
+
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs) -> None:
+        kwargs.setdefault("formatter_class", _HelpFormatter)
+        super().__init__(*args, **kwargs)
+
     def error(self, message: str) -> None:  # one line, exit code 2
         raise InputError(message)
 
@@ -339,7 +360,8 @@ def build_parser() -> argparse.ArgumentParser:
     sea.add_argument("scenario", help="scenario file (TOML)")
     sea.add_argument("--json", action="store_true", help="print the realisation as JSON")
     sea.add_argument("--plot", metavar="FILE.png", help="draw spectrum and elevation")
-    sea.add_argument("--seed", type=_seed, help="override the scenario's seed")
+    sea.add_argument("--seed", type=_seed, help="override the scenario's seed (an integer "
+                     ">= 0)")
     sea.set_defaults(func=_cmd_sea)
 
     run = sub.add_parser("run", help="run a scenario: CSVs, summary.json and plots in --out")
@@ -406,7 +428,8 @@ def build_parser() -> argparse.ArgumentParser:
     build.add_argument("--out", help="NetCDF file (default: assets/hydro/<hull>_barge.nc)")
     build.add_argument("--frequencies", nargs=3, type=float, metavar=("MIN", "MAX", "N"),
                        help="omega range in rad/s and count (default 0.05 to 4 every 0.05)")
-    build.add_argument("--heading-step-deg", type=float, default=15.0)
+    build.add_argument("--heading-step-deg", type=float, default=15.0,
+                       help="spacing of the wave headings, degrees")
     build.add_argument("--finite-depth", action="store_true",
                        help="use the scenario's water depth instead of deep water")
     build.set_defaults(func=_cmd_hull_build)

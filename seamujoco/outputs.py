@@ -10,6 +10,7 @@ import json
 import math
 import os
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -103,14 +104,25 @@ class Recorder:
 
 
 class _Progress:
-    """A tqdm bar over simulated seconds (or nothing), advanced to a time."""
+    """Progress over simulated seconds: a tqdm bar (a terminal), a line per tenth of the
+    duration (a log or CI), or nothing."""
 
-    def __init__(self, duration: float, bar) -> None:
-        self.duration, self.bar = duration, bar
+    def __init__(self, duration: float, bar, lines: bool = False) -> None:
+        self.duration, self.bar, self.lines = duration, bar, lines
+        self.next_tenth = 1
+        self.started = time.perf_counter()
 
     def advance_to(self, t: float) -> None:
         if self.bar is not None:
             self.bar.update(max(0.0, min(t, self.duration) - self.bar.n))
+        elif self.lines and t >= self.next_tenth * self.duration / 10 - 1e-9:
+            self.next_tenth = int(10 * t / self.duration + 1e-9) + 1
+            elapsed = time.perf_counter() - self.started
+            left = max(0.0, elapsed * (self.duration - t) / t)
+            print(f"simulating: {min(100, round(100 * t / self.duration)):3d} % "
+                  f"({t:.0f} of {self.duration:g} s simulated, {elapsed:.1f} s elapsed"
+                  f"{f', about {left:.0f} s left' if t < self.duration - 1e-9 else ''})",
+                  file=sys.stderr, flush=True)
 
     def close(self) -> None:
         if self.bar is not None:
@@ -118,10 +130,11 @@ class _Progress:
 
 
 def progress_bar(duration: float, enabled: bool | None) -> _Progress:
-    """tqdm over simulated seconds with its ETA, on stderr when it is a terminal."""
-    if enabled is None:
-        enabled = sys.stderr.isatty()
-    if not enabled:
+    """tqdm over simulated seconds with its ETA on stderr when it is a terminal; when it is
+    not (``enabled`` None: a log, CI), a line per 10 %; ``enabled`` False: nothing."""
+    if enabled is None and not sys.stderr.isatty():
+        return _Progress(duration, None, lines=True)
+    if not enabled and enabled is not None:
         return _Progress(duration, None)
     from tqdm import tqdm
 

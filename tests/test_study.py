@@ -205,13 +205,25 @@ def test_a_study_axis_of_text_writes_cases_csv_and_resumes(tmp_path):
         == lines
 
 
+def _alive_in_group(pgid: int) -> list[int]:
+    """The processes of group ``pgid`` still running (a zombie, dead and waiting for init
+    to reap it, is not)."""
+    alive = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue  # ended meanwhile
+        if int(fields[2]) == pgid and fields[0] != "Z":
+            alive.append(int(stat.parent.name))
+    return alive
+
+
 def _group_gone(pgid: int, within: float) -> bool:
     """Whether every process of the group has ended within ``within`` seconds."""
     deadline = time.monotonic() + within
     while time.monotonic() < deadline:
-        try:
-            os.killpg(pgid, 0)
-        except ProcessLookupError:
+        if not _alive_in_group(pgid):
             return True
         time.sleep(0.05)
     return False
@@ -241,7 +253,8 @@ def test_an_interrupted_study_stops_within_two_seconds_and_leaves_no_process(tmp
     assert time.monotonic() - sent < 2.0, err
     assert proc.returncode == 130, err
     assert "resumes" in err and "Traceback" not in err, err
-    assert _group_gone(proc.pid, 2.0)
+    assert _group_gone(proc.pid, 2.0), [Path(f"/proc/{pid}/cmdline").read_bytes()
+                                        for pid in _alive_in_group(proc.pid)]
     finished = [p for p in out.glob("cases/*/summary.json")
                 if json.loads(p.read_text())["status"] == "completed"]
     assert 1 <= len(finished) < 10

@@ -202,9 +202,9 @@ def _run_local(workers: int, payloads, todo: list[Case], finished) -> None:
         pool.shutdown(wait=False, cancel_futures=True)
         for proc in processes:
             proc.terminate()  # SIGTERM: a run in progress stops at its next step
-        # a second for the stopped runs to write their "interrupted" summaries (a case
+        # half a second for the stopped runs to write their "interrupted" summaries (a case
         # folder without one is just as safe: it runs again on resume), then no worker
-        wait([f for f in futures if not f.cancelled()], timeout=1.0)
+        wait([f for f in futures if not f.cancelled()], timeout=0.5)
         for proc in processes:
             proc.kill()
             proc.join(1.0)
