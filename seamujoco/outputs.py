@@ -184,7 +184,7 @@ def summary(sc, env, status, failure, tables, extremes, declarations, *, simulat
 
 
 RUN_FILES = ("summary.json", "scenario.json", "environment.json", "replay.npz", "vessel.csv",
-             "crane.csv", "payload.csv", "dp.csv", "render.mp4")
+             "crane.csv", "payload.csv", "dp.csv", "run.nc", "render.mp4")
 """What a run writes into its folder (plots/*.png besides); summary.json, written last, first."""
 
 
@@ -251,6 +251,10 @@ def write(out_dir: Path, env, tables, summary_: dict, replay: dict, scenario: di
     for name, table in tables.items():
         write_csv(out_dir / f"{name}.csv", table)
     write_atomic(out_dir / "environment.json", env.to_json())
+    write_netcdf(out_dir / "run.nc", tables, {
+        "title": summary_.get("title", ""), "status": summary_["status"],
+        "scenario_sha256": summary_.get("scenario_sha256", ""),
+        "environment_fingerprint": env.fingerprint()})
     tmp = out_dir / "replay.npz.tmp.npz"
     np.savez_compressed(tmp, **replay)
     os.replace(tmp, out_dir / "replay.npz")
@@ -258,6 +262,49 @@ def write(out_dir: Path, env, tables, summary_: dict, replay: dict, scenario: di
         plot_run(out_dir / "plots", tables, summary_.get("title", ""))
         plot_sea(env, out_dir / "plots" / "sea.png", summary_.get("title", ""))
     write_atomic(out_dir / "summary.json", json.dumps(summary_, indent=2) + "\n")
+
+
+# unit suffixes of the CSV column names, longest first, as CF / UDUNITS writes them
+_UNIT_SUFFIXES = (("_N_m", "N m"), ("_m_s", "m/s"), ("_deg", "degree"), ("_rad", "rad"),
+                  ("_kg", "kg"), ("_m", "m"), ("_s", "s"), ("_N", "N"))
+
+
+def cf_units(name: str) -> tuple[str, str]:
+    """(units, long name) of a column named with its unit ("wire_tension_N" -> "N",
+    "wire tension"); a name without a unit suffix is dimensionless ("1")."""
+    for suffix, units in _UNIT_SUFFIXES:
+        if name.endswith(suffix):
+            return units, name[:-len(suffix)].replace("_", " ")
+    return "1", name.replace("_", " ")
+
+
+def write_netcdf(path: Path, tables: dict[str, dict[str, np.ndarray]], attrs: dict) -> None:
+    """The run's tables as one NetCDF dataset (xarray, netCDF3 by scipy, CF-1.8 attributes):
+    the CSVs' columns under their own names with ``units`` and ``long_name``, on the
+    dimension ``time`` (the recorded instants) or, for the DP's, ``dp_time`` (its control
+    instants). Written to a temporary name and moved into place."""
+    import xarray as xr
+
+    variables, coords = {}, {}
+    for table, columns in tables.items():
+        dim = "dp_time" if table == "dp" else "time"
+        for name, values in columns.items():
+            units, long_name = cf_units(name)
+            if name == "time_s":
+                if dim in coords and not np.array_equal(coords[dim][1], values):
+                    raise ValueError(f"{table}: its times differ from the other tables'")
+                coords[dim] = (dim, np.asarray(values, float),
+                               {"units": "s", "long_name": "simulated time",
+                                "standard_name": "time"})
+                continue
+            key = name if name not in variables else f"{table}_{name}"
+            variables[key] = (dim, np.asarray(values, float),
+                              {"units": units, "long_name": long_name, "table": f"{table}.csv"})
+    dataset = xr.Dataset(variables, coords=coords, attrs={
+        "Conventions": "CF-1.8", "source": "seamujoco", **attrs})
+    tmp = path.with_name(path.name + ".tmp")
+    dataset.to_netcdf(tmp, engine="scipy")
+    os.replace(tmp, path)
 
 
 def _pyplot():

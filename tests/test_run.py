@@ -239,3 +239,31 @@ def test_statistics_leave_out_the_start_up_when_asked(quick_run, tmp_path):
     assert after.max() * (1 - text) <= part["max_wire_tension_N"] <= whole["max_wire_tension_N"]
     assert part["max_wire_tension_N"] < whole["max_wire_tension_N"]  # the entry is left out
     assert part["splash_zone_time_s"] < whole["splash_zone_time_s"]
+
+
+def test_the_netcdf_dataset_holds_every_csv_column_with_its_units(quick_run):
+    """run.nc (CF-1.8): each CSV column under its name, the same values (the CSVs keep 10
+    significant digits), units from the name's suffix, on the recorded or the DP's times."""
+    import xarray as xr
+
+    from seamujoco.outputs import read_csv
+
+    with xr.open_dataset(quick_run / "run.nc", engine="scipy") as ds:
+        assert ds.attrs["Conventions"] == "CF-1.8"
+        summary = json.loads((quick_run / "summary.json").read_text())
+        assert ds.attrs["scenario_sha256"] == summary["scenario_sha256"]
+        for table in ("vessel", "crane", "payload", "dp"):
+            csv = read_csv(quick_run / f"{table}.csv")
+            dim = "dp_time" if table == "dp" else "time"
+            np.testing.assert_allclose(ds[dim].values, csv["time_s"], rtol=1e-9, atol=1e-12)
+            assert ds[dim].attrs["units"] == "s"
+            for name, values in csv.items():
+                if name == "time_s":
+                    continue
+                assert ds[name].dims == (dim,), name
+                np.testing.assert_allclose(ds[name].values, values, rtol=1e-9, atol=1e-9)
+        assert ds["wire_tension_N"].attrs["units"] == "N"
+        assert ds["payload_vz_m_s"].attrs["units"] == "m/s"
+        assert ds["yaw_moment_command_N_m"].attrs["units"] == "N m"
+        assert ds["heading_deg"].attrs["units"] == "degree"
+        assert ds["submerged_fraction"].attrs["units"] == "1"

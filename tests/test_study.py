@@ -258,7 +258,7 @@ def test_an_interrupted_study_stops_within_two_seconds_and_leaves_no_process(tmp
     finished = [p for p in out.glob("cases/*/summary.json")
                 if json.loads(p.read_text())["status"] == "completed"]
     assert 1 <= len(finished) < 10
-    assert len(_csv(out / "cases.csv")) == len(finished)
+    assert np.atleast_1d(_csv(out / "cases.csv")).size == len(finished)  # one row: 0-d
     from seamujoco.study.spec import load_study
 
     assert len(load_study(study)[1]) == 10
