@@ -130,14 +130,19 @@ def _folder_is_finished_or_unfinished(out: Path, old_files: dict, new_digest: st
             assert (out / name).exists(), name
 
 
-@pytest.mark.parametrize("moment", ["building", "stepping", "writing"])
-def test_kill_9_during_a_forced_run_never_leaves_a_mixed_folder(tmp_path, moment):
+def _old_run_and_a_new_one(tmp_path, plots: bool):
+    """A finished 1 s run in tmp_path/out and a 60 s scenario to force over it: the new
+    scenario, the folder, the old run's files and the new scenario's digest."""
     old = _scenario(tmp_path, "duration_s = 1.0\n", "old.toml")
     new = _scenario(tmp_path, "duration_s = 60.0\nseed = 11\n", "new.toml")
     out = tmp_path / "out"
-    assert seamujoco.run(old, out, plots=True).status == "completed"
-    old_files = _files(out)
-    new_digest = scenario_digest(seamujoco.load_scenario(new))
+    assert seamujoco.run(old, out, plots=plots).status == "completed"
+    return new, out, _files(out), scenario_digest(seamujoco.load_scenario(new))
+
+
+@pytest.mark.parametrize("moment", ["building", "stepping", "writing"])
+def test_kill_9_during_a_forced_run_never_leaves_a_mixed_folder(tmp_path, moment):
+    new, out, old_files, new_digest = _old_run_and_a_new_one(tmp_path, plots=True)
     proc = _start(new, out)
     try:
         if moment == "building":
@@ -180,12 +185,7 @@ def test_a_signal_at_any_moment_of_a_forced_run_is_exit_130_and_never_a_mixed_fo
     stepping: exit 130, "interrupted" on stderr without a traceback, and the folder holds
     the old run whole or the new one marked interrupted (never lost in an import's callback:
     the run does not go on to complete)."""
-    old = _scenario(tmp_path, "duration_s = 1.0\n", "old.toml")
-    new = _scenario(tmp_path, "duration_s = 60.0\nseed = 11\n", "new.toml")
-    out = tmp_path / "out"
-    assert seamujoco.run(old, out, plots=False).status == "completed"
-    old_files = _files(out)
-    new_digest = scenario_digest(seamujoco.load_scenario(new))
+    new, out, old_files, new_digest = _old_run_and_a_new_one(tmp_path, plots=False)
     for delay in (0.05, 0.15, 0.3, 0.6, 1.0, 1.6, 2.5):
         proc = subprocess.Popen([sys.executable, "-m", "seamujoco", "run", str(new), "--out",
                                  str(out), "--force", "--no-plots"], stdout=subprocess.PIPE,

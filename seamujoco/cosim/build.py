@@ -96,10 +96,7 @@ def _model_description(slave, model: str) -> bytes:
         "canHandleVariableCommunicationStepSize": "true", "canInterpolateInputs": "false",
         "canBeInstantiatedOnlyOncePerProcess": "false", "canGetAndSetFMUstate": "false",
         "canSerializeFMUstate": "false", "canNotUseMemoryManagementFunctions": "true"})
-    units = SubElement(root, "UnitDefinitions")
-    for name in sorted(set(slave.units.values())):
-        unit = SubElement(units, "Unit", {"name": name})
-        SubElement(unit, "BaseUnit", {k: str(v) for k, v in ports.UNITS[name].items()})
+    unit_definitions(root, slave.units.values())
     SubElement(root, "DefaultExperiment", {"startTime": "0", "stepSize": "0.01"})
     variables = SubElement(root, "ModelVariables")
     outputs = []
@@ -128,6 +125,15 @@ def _model_description(slave, model: str) -> bytes:
         SubElement(out_node, "Unknown", {"index": str(index)})
         SubElement(init_node, "Unknown", {"index": str(index)})
     return parseString(tostring(root, "UTF-8")).toprettyxml(encoding="UTF-8")
+
+
+def unit_definitions(root: Element, names) -> None:
+    """The UnitDefinitions of a model description (FMI 2 and 3 alike): each unit in
+    ``names`` once, with its SI base units from ports.UNITS."""
+    units = SubElement(root, "UnitDefinitions")
+    for name in sorted(set(names)):
+        unit = SubElement(units, "Unit", {"name": name})
+        SubElement(unit, "BaseUnit", {k: str(v) for k, v in ports.UNITS[name].items()})
 
 
 def _groups(slave) -> dict[str, list[str]]:

@@ -34,6 +34,7 @@ import numpy as np
 from pythonfmu3 import Fmi3Slave
 
 from seamujoco.cosim import ports
+from seamujoco.cosim.build import unit_definitions
 
 
 @dataclass(frozen=True)
@@ -55,7 +56,7 @@ class Port:
         return int(np.prod(self.shape, dtype=np.int64))
 
 
-class EnvironmentSlave3(Fmi3Slave):
+class EnvironmentSlave3(ports.EnvironmentClock, Fmi3Slave):
     """The shared environment: the realisation in resources/environment.json on FMI 3
     array ports."""
 
@@ -160,19 +161,8 @@ class EnvironmentSlave3(Fmi3Slave):
     def get_string(self, vrs):
         return [self._strings[p.name] for p in self._ports(vrs, "String")]
 
-    def enter_initialization_mode(self):
-        pass
-
     def setup_experiment(self, start_time):
         self.time = float(start_time)
-
-    def exit_initialization_mode(self):
-        self._evaluate(self.time)
-
-    def do_step(self, current_time, step_size):
-        self.time = current_time + step_size
-        self._evaluate(self.time)
-        return True
 
 
 def model_description(slave: EnvironmentSlave3, model: str) -> bytes:
@@ -189,11 +179,7 @@ def model_description(slave: EnvironmentSlave3, model: str) -> bytes:
         "canBeInstantiatedOnlyOncePerProcess": "false", "canGetAndSetFMUState": "false",
         "canSerializeFMUState": "false", "canHandleVariableCommunicationStepSize": "true",
         "providesIntermediateUpdate": "false", "hasEventMode": "false"})
-    units = SubElement(root, "UnitDefinitions")
-    for name in sorted({p.unit for p in slave.table if p.unit}):
-        unit = SubElement(units, "Unit", {"name": name})
-        base = {"s": 1} if name == "s" else ports.UNITS[name]
-        SubElement(unit, "BaseUnit", {k: str(v) for k, v in base.items()})
+    unit_definitions(root, [p.unit for p in slave.table if p.unit])
     SubElement(root, "DefaultExperiment", {"startTime": "0", "stepSize": "0.01"})
     variables = SubElement(root, "ModelVariables")
     for ref, port in enumerate(slave.table):

@@ -46,12 +46,13 @@ POINT_OUTPUTS = (("current_x", "m/s", "current velocity, x"),
                  ("elevation", "m", "surface elevation above the point"))
 AXES = ("x", "y", "z")
 
-UNITS = {"m": {"m": 1}, "m/s": {"m": 1, "s": -1}, "m/s2": {"m": 1, "s": -2},
+UNITS = {"s": {"s": 1}, "m": {"m": 1}, "m/s": {"m": 1, "s": -1}, "m/s2": {"m": 1, "s": -2},
          "kg/m3": {"kg": 1, "m": -3}, "m2/s": {"m": 2, "s": -1}, "rad": {"rad": 1},
          "rad/s": {"rad": 1, "s": -1}, "rad/s2": {"rad": 1, "s": -2},
          "rad/m": {"rad": 1, "m": -1}, "N": {"kg": 1, "m": 1, "s": -2},
          "N.m": {"kg": 1, "m": 2, "s": -2}, "1": {}, "kg": {"kg": 1}}
-"""The units on the ports, as FMI 2 base units (exponents of SI base units)."""
+"""The units on the ports, as FMI base units (exponents of SI base units; FMI 2 and 3 write
+them alike)."""
 
 
 def wave_name(k: int, field: str) -> str:
@@ -106,3 +107,19 @@ def point_flow(env, points, t: float) -> np.ndarray:
     out[:, 3:6] = env.wind_velocity(points, t)
     out[:, 6] = np.ravel(env.elevation(points[:, 0], points[:, 1], t))
     return out
+
+
+class EnvironmentClock:
+    """The time stepping of both environment slaves (FMI 2 and FMI 3): the outputs at the
+    start after initialisation, then at the end of each communication step. The slave
+    provides ``_evaluate(t)`` and sets ``time`` in its ``setup_experiment``."""
+
+    time = 0.0
+
+    def exit_initialization_mode(self):
+        self._evaluate(self.time)
+
+    def do_step(self, current_time, step_size):
+        self.time = current_time + step_size
+        self._evaluate(self.time)
+        return True

@@ -201,7 +201,7 @@ class _EnvironmentConsumer(_PortSlave):
         return self.values(current), self.values(wind)
 
 
-class EnvironmentSlave(_PortSlave):
+class EnvironmentSlave(ports.EnvironmentClock, _PortSlave):
     """The shared environment: the realisation in resources/environment.json on ports."""
 
     description = "seamujoco shared sea environment (SEACo levels 0-3)"
@@ -255,14 +255,6 @@ class EnvironmentSlave(_PortSlave):
 
     def setup_experiment(self, start_time, stop_time, tolerance):
         self.time = float(start_time)
-
-    def exit_initialization_mode(self):
-        self._evaluate(self.time)
-
-    def do_step(self, current_time, step_size):
-        self.time = current_time + step_size
-        self._evaluate(self.time)
-        return True
 
 
 _MOTION = (("x", "m", "position of the vessel's reference point O, world x"),

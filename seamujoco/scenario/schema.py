@@ -52,7 +52,6 @@ def _water_depth(value: float) -> float:
 
 
 Degrees = Angle()
-Fraction = Range(0.0, 1.0)
 Coefficient = Range(0.0, 100.0)
 """A dimensionless load coefficient (drag, added mass, slamming)."""
 Position = Range(-1.0e4, 1.0e4)
