@@ -130,6 +130,17 @@ def _folder_is_finished_or_unfinished(out: Path, old_files: dict, new_digest: st
             assert (out / name).exists(), name
 
 
+def _catches(pid: int, signum: int) -> bool:
+    """Whether process ``pid`` has a handler for ``signum`` (its SigCgt mask)."""
+    try:
+        status = Path(f"/proc/{pid}/status").read_text()
+    except OSError:
+        return False
+    mask = next(int(line.split()[1], 16) for line in status.splitlines()
+                if line.startswith("SigCgt:"))
+    return bool(mask >> (signum - 1) & 1)
+
+
 def _old_run_and_a_new_one(tmp_path, plots: bool):
     """A finished 1 s run in tmp_path/out and a 60 s scenario to force over it: the new
     scenario, the folder, the old run's files and the new scenario's digest."""
@@ -181,8 +192,8 @@ def test_bad_input_found_while_building_leaves_the_old_run_whole(tmp_path):
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
 def test_a_signal_at_any_moment_of_a_forced_run_is_exit_130_and_never_a_mixed_folder(
         tmp_path, signum):
-    """Ctrl-C or SIGTERM from the first instant (imports, loading, building) to the
-    stepping: exit 130, "interrupted" on stderr without a traceback, and the folder holds
+    """Ctrl-C or SIGTERM from the first instant the process catches it (imports, loading,
+    building) to the stepping: exit 130, "interrupted" on stderr without a traceback, and the folder holds
     the old run whole or the new one marked interrupted (never lost in an import's callback:
     the run does not go on to complete)."""
     new, out, old_files, new_digest = _old_run_and_a_new_one(tmp_path, plots=False)
@@ -190,7 +201,12 @@ def test_a_signal_at_any_moment_of_a_forced_run_is_exit_130_and_never_a_mixed_fo
         proc = subprocess.Popen([sys.executable, "-m", "seamujoco", "run", str(new), "--out",
                                  str(out), "--force", "--no-plots"], stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, text=True)
-        time.sleep(delay)
+        started = time.monotonic()
+        # Python's own start-up comes before any of our code: the signal is sent once the
+        # process catches it, at ``delay`` or later
+        while not _catches(proc.pid, signum) and proc.poll() is None:
+            time.sleep(0.001)
+        time.sleep(max(0.0, delay - (time.monotonic() - started)))
         proc.send_signal(signum)
         _out, err = proc.communicate(timeout=120)
         assert proc.returncode == 130, (delay, err)
