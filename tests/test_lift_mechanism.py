@@ -26,8 +26,7 @@ def build(params=P):
 
 
 def step(model, data, h, params=P, payout_speed=0.0):
-    lift.apply_wire_force(model, data, h, params, payout_speed)
-    mujoco.mj_step(model, data)
+    lift.step(model, data, h, params, payout_speed)
 
 
 def test_static_tension_at_the_tip_is_the_weight_in_air():
@@ -141,20 +140,24 @@ def test_slings_go_slack_and_snap():
 
 
 def test_undamped_swing_does_not_gain_energy():
-    """Kinetic + gravity + the wire's strain energy k s^2 / 2 after 600 s of swinging."""
+    """Kinetic + gravity + the strain energy k s^2 / 2 of the wire's segments and the slings
+    after 600 s of swinging."""
     params = lift.LiftParameters(wire_damping_ratio=0.0)
     model, data, h = build(params)
     for _ in range(200):
         step(model, data, h, params)
     data.qvel[h.payload_dof] = 0.5
     mujoco.mj_forward(model, data)
-    k = params.axial_stiffness(params.wire_length)
-    stretch = model.jnt_qposadr[h.wire_slide]
+    k = h.axial_segments * params.wire_ea / params.wire_length
 
     def energy():
         mujoco.mj_energyPos(model, data)
         mujoco.mj_energyVel(model, data)
-        return data.energy.sum() + 0.5 * k * max(data.qpos[stretch], 0.0) ** 2
+        mujoco.mj_tendon(model, data)
+        wire = np.maximum(data.qpos[h.slide_qpos], 0.0)
+        slings = np.maximum(data.ten_length[list(h.slings)] - params.sling_length, 0.0)
+        return (data.energy.sum() + 0.5 * k * (wire**2).sum()
+                + 0.5 * params.sling_stiffness * (slings**2).sum())
 
     start = energy()
     for _ in range(round(600.0 / model.opt.timestep)):

@@ -27,8 +27,7 @@ from seamujoco.hydro.payload import drag_force, splash_forces, submerged_box, wa
 PARAMS = ("rho", "rho_air", "g", "depth", "wheeler", "size_x", "size_y", "size_z",
           "cd_x", "cd_y", "cd_z", "ca", "cs", "ce", "slam_depth", "wind_cd",
           "wire_d", "wire_cn", "wire_ct", "segment", "wind_cos", "wind_sin",
-          "axial_damping", "payout_speed", "current_z0", "current_dz", "wind_dz",
-          "axial_stiffness")
+          "timestep", "payout_speed", "current_z0", "current_dz", "wind_dz")
 PARAM_INDEX = {name: i for i, name in enumerate(PARAMS)}
 # diagnostics written each step
 OUTPUTS = ("submerged_volume_m3", "submerged_fraction", "depth_m", "lowest_depth_m",
@@ -80,11 +79,12 @@ def _wind_speed(mean, amp, series, dz, z):
 @cached_njit(fastmath={"contract"})
 def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, wire, xpos, xmat,
                       xipos, cvel, subtree_com, rootid, xfrc, mass_matrix, am_index, qpos, qvel,
-                      qfrc_applied, slide_qpos, slide_dof, out):
+                      qfrc_applied, axial, slide_qpos, slide_dof, slide_diagonal, top_links,
+                      body_mass, tension, out):
     """Payload and wire loads into xfrc (nbody, 6), the payload's added mass into
     mass_matrix (MuJoCo's M, at the indices am_index (3,) of its translational diagonal), the
-    wire's spring and damper into qfrc_applied[slide_dof] (its stretch qpos[slide_qpos]);
-    diagnostics into out (see OUTPUTS).
+    wire segments' springs and dampers (``wire_springs_kernel``); diagnostics into out (see
+    OUTPUTS).
 
     payload: body id; wire (N,) body ids of the links; the other arrays are MjData's / MjModel's
     (xpos, xipos (nbody, 3), xmat (nbody, 9), cvel (nbody, 6), subtree_com (nbody, 3),
@@ -192,9 +192,11 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
         xfrc[b, 4] = 0.0
         xfrc[b, 5] = 0.0
 
-    # ---- the wire's tension-only spring and damper (the rate: joint velocity less payout) -
-    qfrc_applied[slide_dof] = -wire_force(p[27], p[22], qpos[slide_qpos],
-                                          qvel[slide_dof] - p[23])
+    # ---- the wire's tension-only springs and dampers (after the links' loads: the top
+    # links' weight less their buoyancy goes into the tip tension) --------------------------
+    wire_springs_kernel(axial, p[23], p[22], g, slide_qpos, slide_dof, slide_diagonal,
+                        top_links, body_mass, xfrc, qpos, qvel, mass_matrix, qfrc_applied,
+                        tension)
 
     out[0], out[1], out[2], out[3] = volume, fraction, zeta0 - cz, lowest
     out[4], out[5], out[6], out[7] = buoy, drag[0], drag[1], drag[2]
@@ -203,16 +205,53 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
 
 
 @cached_njit()
-def wire_force(stiffness, damping, stretch, rate):
-    """Tension (N) of the wire rope: T = max(k s + c s', 0), s the stretch (m), s' its rate."""
-    return max(stiffness * stretch + damping * rate, 0.0)
+def wire_springs_kernel(axial, payout_speed, dt, g, slide_qpos, slide_dof, slide_diagonal,
+                        top_links, body_mass, xfrc, qpos, qvel, mass_matrix, qfrc_applied,
+                        tension):
+    """The wire's n elastic segments after mj_step1 (seamujoco.model.lift): each a
+    tension-only spring and damper on its slide's coordinate s (the stretch), integrated by
+    the theta method (seamujoco.hydro.wire),
+
+        T = k (s + theta dt s'_1) + c' (s'_1 - u) = T_e + dt B a,
+        T_e = k s + B s'_0 - c' u,   B = theta dt k + c',
+
+    s'_0, s'_1 the slide's velocity at the step's start and end, a its acceleration, u =
+    payout / n the rate the winch adds to each segment's unstretched length. Where T_e > 0:
+    -T_e into qfrc_applied[dof] and dt B onto the diagonal of M (the caller re-factorises
+    it); else the segment is slack and exerts nothing.
+
+    axial (3, n): rows k (N/m), B and c' (N s/m); slide_qpos, slide_dof, slide_diagonal (n,)
+    the slides' qpos addresses, dofs and diagonal entries of M; top_links the links above the
+    first slide. tension (2 n + 1,) out: T_e, dt B (0 where slack), and the top links'
+    weight less their vertical loads (xfrc z, N), for the tension at the tip.
+    """
+    n = slide_dof.shape[0]
+    u = payout_speed / n
+    for j in range(n):
+        k, b, c = axial[0, j], axial[1, j], axial[2, j]
+        dof = slide_dof[j]
+        t = k * qpos[slide_qpos[j]] + b * qvel[dof] - c * u
+        if t > 0.0:
+            qfrc_applied[dof] = -t
+            mass_matrix[slide_diagonal[j]] += dt * b
+            tension[j] = t
+            tension[n + j] = dt * b
+        else:
+            qfrc_applied[dof] = 0.0
+            tension[j] = 0.0
+            tension[n + j] = 0.0
+    top = 0.0
+    for i in range(top_links.shape[0]):
+        b = top_links[i]
+        top += body_mass[b] * g - xfrc[b, 2]
+    tension[2 * n] = top
 
 
 @cached_njit()
 def set_wire_length_kernel(length, segments, mass_per_length, radius, wire, hook, slide_qpos,
                            body_pos, body_mass, body_ipos, body_inertia, qpos):
     """The winch between two steps (see seamujoco.model.lift.set_wire_length): every link
-    takes length / N, the axial joint moves back by the change."""
+    takes length / N, each of the n slides moves back by the change / n."""
     seg = length / segments
     old = -body_pos[hook, 2] * segments
     mass = mass_per_length * seg
@@ -227,4 +266,6 @@ def set_wire_length_kernel(length, segments, mass_per_length, radius, wire, hook
         body_inertia[b, 1] = transverse
         body_inertia[b, 2] = 0.5 * mass * radius * radius
     body_pos[hook, 2] = -seg
-    qpos[slide_qpos] -= length - old
+    shift = (length - old) / slide_qpos.shape[0]
+    for j in range(slide_qpos.shape[0]):
+        qpos[slide_qpos[j]] -= shift

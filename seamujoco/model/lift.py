@@ -6,30 +6,32 @@ read in the vessel frame: x forward, y to port, z up from the reference point mi
 calm waterline; 1.15 m lies just above the deck at 1.09 m). Slew turns about the vessel's z,
 luff tilts the boom about the slewing frame's y (0 = horizontal, positive = boom up).
 
-Wire: N rigid links joined by ball joints (bending free, negligible bending stiffness), hung
-from the crane tip by a ball joint and an axial slide joint that carries the whole wire's
-elasticity, stiffness EA / L and damping, in series with the rigid links: the stretch of a wire
-under tension T is T L / EA wherever along it the compliance sits. The wire is a rope: its
-force on the slide joint, T = max(k s + c s', 0) with s the stretch and s' its rate, is
-tension-only (``wire_force``; a joint spring would push when the wire is slack, and the
-chain, compressed, buckles), applied each step into qfrc_applied. The unstretched length L is
-changed continuously by the winch (``set_wire_length``: all links lengthen while the axial
-joint takes the difference back), so the tension does not jump. The hook hangs from the last
-link; four slings run from the hook to the payload's top corners as tendons with a length
-limit (one-way ropes: they go slack).
+Wire: N rigid links joined by ball joints (bending free, negligible bending stiffness) hang from
+the crane tip; its axial elasticity and mass are a lumped-mass line (seamujoco.hydro.wire):
+n elastic segments, each a slide joint along its link at the middle of the segment, with a
+tension-only spring and damper T = max(k s + c s', 0), k = n EA / L, on the joint's
+coordinate s (its stretch; a joint spring would push when the wire is slack, and the chain,
+compressed, buckles). The wire between two slides moves with the node below it, as the mass
+of a lumped-mass line does; the top half segment stays with the tip. n is as many segments as
+the time step resolves explicitly (segment length >= 2 c dt, c the axial wave speed) or the
+``axial_segments`` asked for; a segment the step cannot resolve is integrated by the theta
+method (its implicit part theta dt^2 k added to the mass matrix, see seamujoco.hydro.wire).
+The unstretched length L is changed continuously by the winch (``set_wire_length``: all links
+lengthen while the slides take the difference back), so the tension does not jump.
 
-Sling elasticity: a sling in MuJoCo is a length limit, a soft constraint solved implicitly with
-a time constant of a few steps, stiff but not at the slings' EA (a tendon spring at the EA of a
-steel sling, 10^7 N/m on a 200 kg hook, is unstable at any step the wire allows). The slings'
-compliance is instead put in series into the wire's axial spring, which the load hangs on:
-
-    1 / k = L / EA + 1 / (n EA_s cos^2(a) / L_s),   cos a = h / L_s
-
-(n = 4 slings at the angle a from the vertical, h the hook's height above the top face): the
-vertical stiffness of the whole suspension, and so the bounce period and the snap load
-F = v sqrt(k (M + A)) (DNV-RP-N103's simplified method, snap forces), are the series value.
-What this leaves out is the slings' own stretch when some of them are slack (the remaining
-ones are then too stiff).
+Slings: four spatial tendons from the hook to the payload's top corners with a length limit,
+one-way ropes that go slack, solved by MuJoCo's constraint solver with parameters that make
+the limit exactly an elastic sling: stiffness k_s = EA_s / L_s and damping, integrated by the
+same theta method. MuJoCo's soft limit gives the force f = (a_ref - a0) / (A + R), a_ref =
+-b v - k' d r (r the constraint's violation, v its rate, a0 its acceleration without it, A
+its inverse inertia, R = (1 - d) / d A0 with A0 MuJoCo's approximation of A, d the impedance);
+the theta-integrated spring-damper gives T = (k_s r + B v + B dt a0) / (1 + B dt A), B =
+theta dt k_s + c_s. They are the same force for R = 1 / (B dt), b = 1 / dt and k' d =
+k_s / (B dt): d = A0 B dt / (1 + A0 B dt), solref = (-d k_s / (B dt), -d / dt) (MuJoCo's
+direct form: k' = -solref[0] / d^2, b = -solref[1] / d) and solimp = (d, d, ...) (a constant
+impedance). The limit is then the sling's EA, no added compliance, and couples the hook's and
+the payload's trees implicitly (MuJoCo's implicit damping does not: a tendon's damping across
+two trees is left out of its implicit step).
 
 Contacts: the payload's box collides with the hull (set down on the deck) and with the seabed
 (``add_seabed``); the wire, hook and crane do not collide.
@@ -43,7 +45,10 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from seamujoco.hydro._lift_kernel import set_wire_length_kernel, wire_force
+from seamujoco.hydro import wire
+from seamujoco.hydro._lift_kernel import set_wire_length_kernel, wire_springs_kernel
+
+SLINGS = 4
 
 
 @dataclass(frozen=True)
@@ -52,6 +57,11 @@ class LiftParameters:
     boom along the vessel's x, positive anticlockwise seen from above) and luffed to ``luff``
     (0 = boom horizontal, positive up), rad; its servos hold the angles in ``data.ctrl``
     (slew, luff). payload_cog (3,) is the payload's centre of gravity from its box centre.
+    segments: rigid links of the wire (its bending and swing); axial_segments: elastic
+    segments (0: as many as the time step resolves explicitly, see seamujoco.hydro.wire).
+    wire_damping_ratio: the axial damping as a ratio of critical for the load on the wire and
+    slings, as a stiffness-proportional damper c = beta k of every spring (wire segments and
+    slings alike), beta = 2 zeta sqrt(M / k_vertical).
     wire_joint_damping (N m s/rad) damps the relative rotation at the joints between links and
     at the hook (the rope's bending and twist hysteresis; MuJoCo integrates it implicitly). It
     leaves the swing and the bounce alone (the links turn together) and overdamps the chain's
@@ -68,6 +78,7 @@ class LiftParameters:
     boom_length: float = 5.0
     wire_length: float = 15.0
     segments: int = 10
+    axial_segments: int = 0
     wire_diameter: float = 0.03
     wire_mass_per_length: float = 5.55
     wire_ea: float = 6.0e7
@@ -83,42 +94,98 @@ class LiftParameters:
     luff: float = 0.0
 
     @property
-    def sling_drop(self) -> float:
-        """Height (m) of the hook above the payload's top face with the slings taut."""
+    def sling_corner_radius(self) -> float:
+        """Horizontal distance (m) from the hook to a top corner of the payload."""
         a, b, _ = self.payload_size
-        return math.sqrt(max(self.sling_length**2 - math.hypot(a / 2, b / 2) ** 2, 1e-6))
+        return math.hypot(a / 2, b / 2)
+
+    @property
+    def sling_drop(self) -> float:
+        """Height (m) of the hook above the payload's top face with the slings just taut."""
+        return math.sqrt(max(self.sling_length**2 - self.sling_corner_radius**2, 1e-6))
+
+    @property
+    def sling_stiffness(self) -> float:
+        """Axial stiffness of one sling, EA_s / L_s (N/m)."""
+        return self.sling_ea / self.sling_length
+
+    @property
+    def slings_vertical_stiffness(self) -> float:
+        """Vertical stiffness (N/m) of the four slings together at their angle a from the
+        vertical: n k_s cos^2 a, cos a = drop / L_s."""
+        cos_a = self.sling_drop / self.sling_length
+        return SLINGS * self.sling_stiffness * cos_a**2
 
     def axial_stiffness(self, length: float) -> float:
-        """Vertical stiffness (N/m) of wire and slings in series for an unstretched wire
-        ``length`` (see the module notes)."""
-        cos_a = self.sling_drop / self.sling_length
-        slings = 4.0 * self.sling_ea * cos_a**2 / self.sling_length
-        return 1.0 / (length / self.wire_ea + 1.0 / slings)
+        """Vertical stiffness (N/m) of an unstretched wire ``length`` and the slings in
+        series, 1 / k = L / EA + 1 / (n k_s cos^2 a): what the payload bounces on."""
+        return 1.0 / (length / self.wire_ea + 1.0 / self.slings_vertical_stiffness)
 
-    def axial_damping(self, length: float) -> float:
-        """Axial damping coefficient (N s/m) for an unstretched wire ``length``: the ratio
-        ``wire_damping_ratio`` of critical for the load (payload, hook, wire) on the axial
-        stiffness."""
+    def damping_beta(self, length: float) -> float:
+        """Stiffness-proportional damping beta = c / k (s) of every spring for a wire
+        ``length``: the ratio ``wire_damping_ratio`` of critical for the load (payload, hook,
+        wire) on ``axial_stiffness``, zeta = beta omega / 2."""
         hanging = self.payload_mass + self.hook_mass + self.wire_mass_per_length * length
-        return 2.0 * self.wire_damping_ratio * math.sqrt(self.axial_stiffness(length) * hanging)
+        return 2.0 * self.wire_damping_ratio * math.sqrt(hanging / self.axial_stiffness(length))
+
+    def elastic_segments(self, dt: float) -> int:
+        """The number of elastic segments of the wire at its initial length for step dt."""
+        return wire.elastic_segment_count(self.wire_length, self.segments, self.wire_ea,
+                                          self.wire_mass_per_length, dt, self.axial_segments)
+
+    def hook_stiffness_ratio(self, length: float, count: int, dt: float) -> float:
+        """x = (omega dt)^2 of the hook's own axial mode (hook and the bottom half segment
+        between the last wire segment and the slings, against the payload)."""
+        segment = length / count
+        hook = self.hook_mass + 0.5 * self.wire_mass_per_length * segment
+        k = count * self.wire_ea / length
+        slings = self.slings_vertical_stiffness * (1.0 + hook / self.payload_mass)
+        return dt * dt * (k + slings) / hook
+
+    def axial_coefficients(self, length: float, count: int, dt: float) -> np.ndarray:
+        """Coefficients (3, count) of the wire's elastic segments for an unstretched
+        ``length``: stiffness k = n EA / L, the implicit coefficient B = theta dt k + c' (the
+        damper's total at low frequency: max(c, theta dt k), c = beta k) and the physical
+        damper c' that remains of it, theta from the segment's highest mode (the interior
+        nodes, 4 k / (mu l), or the hook's for the last segment; seamujoco.hydro.wire)."""
+        k = count * self.wire_ea / length
+        segment = length / count
+        if count >= 2:
+            x = dt * dt * 4.0 * k / (self.wire_mass_per_length * segment)
+        else:
+            x = dt * dt * k / (self.hook_mass + 0.5 * self.wire_mass_per_length * segment)
+        theta = np.full(count, wire.implicitness(x))
+        theta[-1] = max(theta[-1], wire.implicitness(self.hook_stiffness_ratio(length, count,
+                                                                                dt)))
+        c = self.damping_beta(length) * k
+        implicit = np.maximum(c, theta * dt * k)
+        return np.vstack([np.full(count, k), implicit, implicit - theta * dt * k])
 
 
 @dataclass(frozen=True)
 class LiftHandles:
     tip_site: int
     wire_bodies: tuple
-    wire_slide: int
-    wire_slide_dof: int
     hook: int
     payload: int
     payload_dof: int
     slings: tuple
     sling_sensors: tuple
     wire_ids: np.ndarray  # wire_bodies as an int64 array, for the compiled kernels
+    slide_dofs: np.ndarray  # (n,) the elastic segments' slide dofs, top first
+    slide_qpos: np.ndarray  # (n,) their qpos addresses
+    slide_diagonal: np.ndarray  # (n,) their diagonal entries in MuJoCo's M
+    top_links: np.ndarray  # body ids of the links above the first slide (they stay at the tip)
+    tension: np.ndarray  # (2 n + 1,) per step: spring tensions, dt B, weight of the top links
+
+    @property
+    def axial_segments(self) -> int:
+        return int(self.slide_dofs.shape[0])
 
 
 def add_lift(spec: mujoco.MjSpec, parent, p: LiftParameters) -> None:
-    """Add crane, wire, hook, slings and payload; ``parent`` is the vessel body."""
+    """Add crane, wire, hook, slings and payload; ``parent`` is the vessel body. The number of
+    elastic segments follows the spec's time step (``LiftParameters.elastic_segments``)."""
     slew = parent.add_body(name="crane_slew", pos=list(p.crane_base))
     slew.add_joint(name="slew", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1], armature=1e5,
                    damping=1e5)
@@ -140,21 +207,20 @@ def add_lift(spec: mujoco.MjSpec, parent, p: LiftParameters) -> None:
     # the wire hangs from the tip: world-vertical at rest whatever the boom angle
     seg = p.wire_length / p.segments
     mass = p.wire_mass_per_length * seg
-    top = boom.add_body(name="wire_top", pos=[p.boom_length, 0, 0])
-    top.add_joint(name="wire_swing", type=mujoco.mjtJoint.mjJNT_BALL, damping=0.0,
-                  armature=0.01)
-    # the spring and damper are applied by ``apply_wire_force`` (tension-only, the damper on
-    # the stretch rate, not on the joint's velocity, which also holds the paid-out speed)
-    top.add_joint(name="wire_axial", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, -1],
-                  stiffness=0.0, damping=0.0, armature=0.0)
-    top.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.02, 0, 0], mass=1e-3, contype=0,
-                 conaffinity=0)
-    body = top
+    slides = wire.slide_links(p.segments, p.elastic_segments(spec.option.timestep))
+    body = boom
     for i in range(p.segments):
-        link = body.add_body(name=f"wire_{i}", pos=[0, 0, 0] if i == 0 else [0, 0, -seg])
-        if i > 0:
+        link = body.add_body(name=f"wire_{i}", pos=[p.boom_length, 0, 0] if i == 0 else
+                             [0, 0, -seg])
+        if i == 0:
+            link.add_joint(name="wire_swing", type=mujoco.mjtJoint.mjJNT_BALL, armature=0.01)
+        else:
             link.add_joint(name=f"wire_ball_{i}", type=mujoco.mjtJoint.mjJNT_BALL,
                            armature=0.01, damping=p.wire_joint_damping)
+        if i in slides:
+            # the segment's spring and damper are applied by the loads' kernel (tension-only)
+            link.add_joint(name=f"wire_axial_{slides.index(i)}",
+                           type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, -1])
         link.add_geom(name=f"wire_geom_{i}", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
                       fromto=[0, 0, 0, 0, 0, -seg], size=[p.wire_diameter / 2, 0, 0],
                       mass=mass, contype=0, conaffinity=0)
@@ -183,9 +249,8 @@ def add_lift(spec: mujoco.MjSpec, parent, p: LiftParameters) -> None:
     for i, (sx, sy) in enumerate(((1, 1), (-1, 1), (-1, -1), (1, -1))):
         payload.add_site(name=f"corner_{i}", pos=[sx * a / 2, sy * b / 2, c / 2],
                          size=[0.03, 0.03, 0.03])
-        tendon = spec.add_tendon(name=f"sling_{i}", limited=True, range=[0.0, p.sling_length],
-                                 solref_limit=[0.01, 1.0], solimp_limit=[0.95, 0.99, 0.001,
-                                                                            0.5, 2])
+        # the limit's solref / solimp make it the sling's EA (set_sling_compliance)
+        tendon = spec.add_tendon(name=f"sling_{i}", limited=True, range=[0.0, p.sling_length])
         tendon.wrap_site("hook_point")
         tendon.wrap_site(f"corner_{i}")
         spec.add_sensor(name=f"sling_tension_{i}", type=mujoco.mjtSensor.mjSENS_TENDONLIMITFRC,
@@ -200,27 +265,63 @@ def add_seabed(spec: mujoco.MjSpec, depth: float) -> None:
                                 rgba=[0.45, 0.4, 0.3, 1])
 
 
+def set_sling_compliance(model: mujoco.MjModel, p: LiftParameters) -> None:
+    """The slings' limit parameters for their stiffness k_s = EA_s / L_s and damping beta k_s,
+    theta-integrated at the model's step (see the module notes): for each sling d = A0 B dt /
+    (1 + A0 B dt), solref = (-d k_s / (B dt), -d / dt), solimp = (d, d, 0.001, 0.5, 2), with
+    A0 = tendon_invweight0 (what MuJoCo's R is made of), B = max(c_s, theta dt k_s)."""
+    dt = model.opt.timestep
+    count = len(resolve_slides(model))
+    k = p.sling_stiffness
+    theta = wire.implicitness(p.hook_stiffness_ratio(p.wire_length, count, dt))
+    implicit = max(p.damping_beta(p.wire_length) * k, theta * dt * k)
+    for i in range(SLINGS):
+        tendon = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TENDON, f"sling_{i}")
+        inverse_weight = float(model.tendon_invweight0[tendon])
+        # MuJoCo keeps d within [1e-4, 0.9999]: B at least what d = 1e-4 needs
+        b = max(implicit, 1.0001e-4 / (inverse_weight * dt))
+        x = inverse_weight * b * dt
+        d = x / (1.0 + x)
+        model.tendon_solref_lim[tendon] = [-d * k / (b * dt), -d / dt]
+        model.tendon_solimp_lim[tendon] = [d, d, 0.001, 0.5, 2.0]
+
+
+def resolve_slides(model: mujoco.MjModel) -> list[int]:
+    """Joint ids of the wire's elastic segments, top first."""
+    joints = []
+    while (j := mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT,
+                                  f"wire_axial_{len(joints)}")) >= 0:
+        joints.append(j)
+    return joints
+
+
 def place_payload(model: mujoco.MjModel, data: mujoco.MjData, p: LiftParameters) -> None:
-    """Set the crane to its initial angles (joints and servo targets), stretch the wire by its
-    static load (payload, hook and wire weight over the axial stiffness) and put the payload
-    at rest under the hook with the slings just taut (after mj_forward)."""
+    """Set the crane to its initial angles (joints and servo targets), the slings' compliance,
+    stretch every elastic segment by the weight below it (payload, hook and the wire below
+    its slide) and put the payload at rest under the hook with the slings stretched by their
+    share of its weight (after mj_forward)."""
     for joint, angle in (("slew", p.slew), ("luff", p.luff)):
         jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, joint)
         data.qpos[model.jnt_qposadr[jid]] = angle
         data.ctrl[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{joint}_servo")] = angle
-    slide = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "wire_axial")
-    length = -float(model.body_pos[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "hook")][2]
-                    ) * p.segments
-    weight = (p.payload_mass + p.hook_mass + p.wire_mass_per_length * length) * -model.opt.gravity[2]
-    data.qpos[model.jnt_qposadr[slide]] = weight / p.axial_stiffness(length)
-    mujoco.mj_forward(model, data)
+    set_sling_compliance(model, p)
     hook = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "hook")
+    length = -float(model.body_pos[hook][2]) * p.segments
+    slides = resolve_slides(model)
+    g = -model.opt.gravity[2]
+    stiffness = len(slides) * p.wire_ea / length
+    for j, link in zip(slides, wire.slide_links(p.segments, len(slides)), strict=True):
+        below = p.payload_mass + p.hook_mass + p.wire_mass_per_length * length * (
+            1.0 - link / p.segments)
+        data.qpos[model.jnt_qposadr[j]] = below * g / stiffness
+    mujoco.mj_forward(model, data)
     payload = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "payload")
     c = p.payload_size[2]
     q = model.jnt_qposadr[model.body_jntadr[payload]]
-    # 0.5 mm lower than just taut: the slings' limits are then active from the first step (just
-    # taut, they are not, and the payload drops for a step while the light hook flies up)
-    data.qpos[q:q + 3] = data.xpos[hook] - np.array([0, 0, p.sling_drop + c / 2 + 0.0005])
+    taut = p.sling_length + p.payload_mass * g * p.sling_length / (SLINGS * p.sling_drop
+                                                                   * p.sling_stiffness)
+    drop = math.sqrt(taut**2 - p.sling_corner_radius**2)
+    data.qpos[q:q + 3] = data.xpos[hook] - np.array([0, 0, drop + c / 2])
     data.qpos[q + 3:q + 7] = [1, 0, 0, 0]
     mujoco.mj_forward(model, data)
 
@@ -229,18 +330,25 @@ def resolve(model: mujoco.MjModel, p: LiftParameters) -> LiftHandles:
     def bid(name):
         return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
 
-    slide = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "wire_axial")
     payload = bid("payload")
+    slides = resolve_slides(model)
+    dofs = np.array([model.jnt_dofadr[j] for j in slides], dtype=np.int64)
+    first = int(model.jnt_bodyid[slides[0]])
+    wire_ids = np.array([bid(f"wire_{i}") for i in range(p.segments)], dtype=np.int64)
     return LiftHandles(
         tip_site=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, "crane_tip"),
-        wire_bodies=tuple(bid(f"wire_{i}") for i in range(p.segments)),
-        wire_slide=slide, wire_slide_dof=int(model.jnt_dofadr[slide]), hook=bid("hook"),
+        wire_bodies=tuple(int(b) for b in wire_ids), hook=bid("hook"),
         payload=payload, payload_dof=int(model.jnt_dofadr[model.body_jntadr[payload]]),
         slings=tuple(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TENDON, f"sling_{i}")
-                     for i in range(4)),
+                     for i in range(SLINGS)),
         sling_sensors=tuple(int(model.sensor_adr[mujoco.mj_name2id(
-            model, mujoco.mjtObj.mjOBJ_SENSOR, f"sling_tension_{i}")]) for i in range(4)),
-        wire_ids=np.array([bid(f"wire_{i}") for i in range(p.segments)], dtype=np.int64))
+            model, mujoco.mjtObj.mjOBJ_SENSOR, f"sling_tension_{i}")]) for i in range(SLINGS)),
+        wire_ids=wire_ids, slide_dofs=dofs,
+        slide_qpos=np.array([model.jnt_qposadr[j] for j in slides], dtype=np.int64),
+        slide_diagonal=np.array([model.M_rowadr[v] + model.M_rownnz[v] - 1 for v in dofs],
+                                dtype=np.int64),
+        top_links=wire_ids[:list(wire_ids).index(first)],
+        tension=np.zeros(2 * len(slides) + 1))
 
 
 def set_wire_length(model: mujoco.MjModel, data: mujoco.MjData, handles: LiftHandles,
@@ -248,16 +356,17 @@ def set_wire_length(model: mujoco.MjModel, data: mujoco.MjData, handles: LiftHan
     """Change the unstretched wire length to ``length`` (m) between two steps.
 
     Moving the links alone would move the hook kinematically, without velocity, and jerk the
-    slings. Instead the links lengthen by dL / N each while the axial slide joint moves back by
-    dL along the wire: the hook stays where it was (exactly where the wire is straight; the
-    error is of second order in its curvature) and the spring's stretch q - q_ref shrinks by
-    dL, so the tension drops by k dL, as a winch paying out dL of unstretched wire makes it,
-    and the load then follows dynamically. Link masses and inertias follow the length, the
-    axial stiffness that of the new length (``LiftParameters.axial_stiffness``).
+    slings. Instead the links lengthen by dL / N each while each of the n slides moves back by
+    dL / n along the wire: the hook stays where it was (exactly where the wire is straight;
+    the error is of second order in its curvature) and each segment's stretch shrinks by
+    dL / n, so the tension drops by (n EA / L) dL / n = EA dL / L, as a winch paying out dL
+    of unstretched wire makes it, and the load then follows dynamically. Link masses and
+    inertias follow the length, the segments' stiffness that of the new length
+    (``LiftParameters.axial_coefficients``).
     """
     set_wire_length_kernel(
         float(length), p.segments, p.wire_mass_per_length, p.wire_diameter / 2,
-        handles.wire_ids, handles.hook, int(model.jnt_qposadr[handles.wire_slide]),
+        handles.wire_ids, handles.hook, handles.slide_qpos,
         model.body_pos, model.body_mass, model.body_ipos, model.body_inertia, data.qpos)
 
 
@@ -266,19 +375,36 @@ def wire_length(model: mujoco.MjModel, handles: LiftHandles, p: LiftParameters) 
     return -float(model.body_pos[handles.hook][2]) * p.segments
 
 
-def apply_wire_force(model, data, handles, p, payout_speed: float) -> None:
-    """The wire's tension-only spring and damper on its axial joint (into qfrc_applied), for
-    a step taken with ``payout_speed`` m/s of payout (what LiftLoads does inside its kernel)."""
-    dof = handles.wire_slide_dof
-    stretch = float(data.qpos[model.jnt_qposadr[handles.wire_slide]])
-    rate = float(data.qvel[dof]) - payout_speed
+def apply_wire_forces(model, data, handles, p, payout_speed: float = 0.0) -> None:
+    """The wire segments' tension-only springs and dampers for a step with ``payout_speed``
+    m/s of payout, after mj_step1 (what LiftLoads does inside its kernel): forces into
+    qfrc_applied, their implicit part into M (re-factorise it before mj_step2)."""
     length = wire_length(model, handles, p)
-    data.qfrc_applied[dof] = -wire_force(p.axial_stiffness(length), p.axial_damping(length),
-                                         stretch, rate)
+    coefficients = p.axial_coefficients(length, handles.axial_segments, model.opt.timestep)
+    wire_springs_kernel(coefficients, payout_speed, model.opt.timestep, -model.opt.gravity[2],
+                        handles.slide_qpos, handles.slide_dofs, handles.slide_diagonal,
+                        handles.top_links, model.body_mass, data.xfrc_applied, data.qpos,
+                        data.qvel, data.M, data.qfrc_applied, handles.tension)
+
+
+def step(model, data, handles, p, payout_speed: float = 0.0) -> None:
+    """One step of the lift with its wire springs and no other loads (tests, benchmarks)."""
+    mujoco.mj_step1(model, data)
+    apply_wire_forces(model, data, handles, p, payout_speed)
+    mujoco.mj_factorM(model, data)
+    mujoco.mj_step2(model, data)
 
 
 def wire_tension(data: mujoco.MjData, handles: LiftHandles) -> float:
-    """Tension (N) at the crane tip: the force the wire's spring and damper exerted in the last
-    step (so that it is the force the dynamics saw: with an explicit spring, a reading from
-    the positions after the step is one step ahead, off by k v dt while the winch runs)."""
-    return float(-data.qfrc_applied[handles.wire_slide_dof])
+    """Tension (N) at the crane tip after a step: the top segment's spring and damper as the
+    step integrated it (its explicit part T_e plus dt B times the slide's acceleration) and
+    the weight, less buoyancy, of the links above its slide (quasi-static: they stay at the
+    tip's distance)."""
+    t, n = handles.tension, handles.axial_segments
+    return float(t[0] + t[n] * data.qacc[handles.slide_dofs[0]] + t[2 * n])
+
+
+def segment_tensions(data: mujoco.MjData, handles: LiftHandles) -> np.ndarray:
+    """Tension (N) of each elastic segment after a step, top first."""
+    t, n = handles.tension, handles.axial_segments
+    return t[:n] + t[n:2 * n] * data.qacc[handles.slide_dofs]

@@ -3,8 +3,8 @@ Environment (on the vessel: seamujoco.sim.vessel_sim).
 
 Per step: mj_step1 -> payload loads (buoyancy against the local surface plane, drag, wave
 inertia, slamming; added mass into the mass matrix) and wire loads (buoyancy of the submerged
-links, normal/tangential drag in water, wind drag in air) into xfrc_applied -> the wire's axial
-damper -> mj_step2.
+links, normal/tangential drag in water, wind drag in air) into xfrc_applied -> the wire
+segments' springs and dampers -> mj_step2.
 """
 
 from __future__ import annotations
@@ -44,8 +44,9 @@ _DEEP_TABLE = 500.0  # m, depth of the current table in deep water
 class LiftLoads:
     """The payload's and the wire's loads on a compiled model holding the lift (fixed base or
     on the vessel). ``apply(t, payout_speed)`` between mj_step1 and mj_step2 writes
-    xfrc_applied, the wire's axial damper into qfrc_applied and adds the payload's added mass
-    into the mass matrix (the caller re-factorises it), all in one compiled call
+    xfrc_applied, the wire segments' springs into qfrc_applied and adds the payload's added
+    mass and the springs' implicit part into the mass matrix (the caller re-factorises it),
+    all in one compiled call
     (seamujoco.hydro._lift_kernel.lift_loads_kernel).
 
     From the Environment, realised once: the wave components (the same arrays the wave field
@@ -93,8 +94,8 @@ class LiftLoads:
             wind_cd=c.wind_drag, wire_d=params.wire_diameter, wire_cn=c.wire_drag_normal,
             wire_ct=c.wire_drag_tangential, segment=params.wire_length / params.segments,
             wind_cos=math.cos(wind.direction), wind_sin=math.sin(wind.direction),
-            axial_damping=0.0, payout_speed=0.0, current_z0=bottom,
-            current_dz=zc[1] - zc[0], wind_dz=zw[1] - zw[0], axial_stiffness=0.0)
+            timestep=model.opt.timestep, payout_speed=0.0, current_z0=bottom,
+            current_dz=zc[1] - zc[0], wind_dz=zw[1] - zw[0])
         self.params = np.array([values[name] for name in _lift_kernel.PARAMS], float)
         self.out = np.zeros(len(_lift_kernel.OUTPUTS))
         dof = self.h.payload_dof
@@ -103,18 +104,17 @@ class LiftLoads:
                 model.M_rowadr[dof + i]:model.M_rowadr[dof + i] + model.M_rownnz[dof + i]]
             ).index(dof + i) for i in range(3)], dtype=np.int64)
         self.rootid = np.asarray(model.body_rootid, dtype=np.int64)
-        self.slide_qpos = int(model.jnt_qposadr[self.h.wire_slide])
         index = _lift_kernel.PARAM_INDEX
-        self._segment, self._stiffness = index["segment"], index["axial_stiffness"]
-        self._damping = index["axial_damping"]
-        self._payout = index["payout_speed"]
-        d = data
+        self._segment, self._payout = index["segment"], index["payout_speed"]
+        self.axial = np.zeros((3, self.h.axial_segments))  # the segments' k, B, c'
+        h, d = self.h, data
         # the kernel's arrays after t: views into MjData and our own, the same every step
         self._arguments = (
             self.params, self.waves, self.current, self.wind_mean, self.gust_amp, self.gust,
             self.h.payload, self.h.wire_ids, d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com,
             self.rootid, d.xfrc_applied, d.M, self.am_index, d.qpos, d.qvel, d.qfrc_applied,
-            self.slide_qpos, self.h.wire_slide_dof, self.out)
+            self.axial, h.slide_qpos, h.slide_dofs, h.slide_diagonal, h.top_links,
+            model.body_mass, h.tension, self.out)
         self.length = lift.wire_length(model, self.h, params)
         self._follow_length()
 
@@ -135,12 +135,12 @@ class LiftLoads:
     def _follow_length(self) -> None:
         p, length = self.p, self.length
         self.params[self._segment] = length / p.segments
-        self.params[self._stiffness] = p.axial_stiffness(length)
-        self.params[self._damping] = p.axial_damping(length)
+        self.axial[:] = p.axial_coefficients(length, self.h.axial_segments,
+                                             self.model.opt.timestep)
 
     def set_length(self, length: float) -> None:
         """The wire's unstretched length between two steps (seamujoco.model.lift
-        .set_wire_length), with the links, stiffness and damper following it."""
+        .set_wire_length), with the links, stiffness and dampers following it."""
         self.length = length
         lift.set_wire_length(self.model, self.data, self.h, self.p, length)
         self._follow_length()

@@ -383,8 +383,7 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
     bar = outputs.progress_bar(sc.duration_s, progress)
     sensors = d.sensordata
     a0, a1, a2, a3 = loads.h.sling_sensors
-    slide = loads.h.wire_slide_dof
-    applied = d.qfrc_applied
+    handles = loads.h
     box = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "payload_box")
     vz_dof = loads.h.payload_dof + 2
     statistics_from = sc.output.statistics_from_s - 1e-9
@@ -409,8 +408,8 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
                                                          step_start=started)
                 break
             if d.time >= statistics_from:
-                extremes.update(-applied[slide], (sensors[a0], sensors[a1], sensors[a2],
-                                                  sensors[a3]), loads.out, dt, d.time)
+                extremes.update(lift.wire_tension(d, handles), (sensors[a0], sensors[a1],
+                                sensors[a2], sensors[a3]), loads.out, dt, d.time)
                 if d.ncon:
                     extremes.contact(m, d, box, d.qvel[vz_dof])
                 else:

@@ -1,0 +1,91 @@
+"""The crane wire's axial mechanics: discretisation, time integration and the continuum theory
+the model is checked against (no MuJoCo import).
+
+The wire is a lumped-mass line (as MoorDyn and most line codes discretise one): n elastic
+segments of length l = L / n, stiffness k = EA / l and damping c = beta k each, between nodes
+that carry the wire's mass, mu l at the interior nodes and mu l / 2 at the ends (the top half
+stays with the crane tip, the bottom half moves with the hook). Its highest axial mode has
+omega_max^2 <= 4 k / (mu l) (Gershgorin), so that a spring integrated explicitly is stable only
+for dt < l / c with c = sqrt(EA / mu) the axial wave speed (3290 m/s for steel wire rope).
+
+A spring the step cannot resolve is integrated by the theta method: its force is taken at the
+predicted stretch s + theta dt s' (s' at the step's end), which puts theta dt^2 k into the
+mass matrix (or, for a constraint, into its compliance). For one degree of freedom, symplectic
+Euler with that force is stable for any step when theta >= 1/2 - 2 / x, x = (omega dt)^2
+(eigenvalues of the step's amplification matrix; theta = 0 is plain symplectic Euler, stable
+for x < 4). The price is a numerical damping, to first order a damper theta dt k in parallel
+with the spring: it is taken out of the physical damper where that one is larger.
+"""
+
+from __future__ import annotations
+
+import math
+
+from scipy.optimize import brentq
+
+
+def implicitness(x: float) -> float:
+    """theta in [0, 1] for a spring of x = (omega_max dt)^2: the stability bound
+    1/2 - 2 / x with a margin of 0.1, and 0 (explicit, no numerical damping) where x <= 10/3."""
+    if not x > 0.0:
+        return 0.0
+    return min(max(0.6 - 2.0 / x, 0.0), 1.0)
+
+
+def wave_speed(ea: float, mass_per_length: float) -> float:
+    """Axial wave speed c = sqrt(EA / mu), m/s."""
+    return math.sqrt(ea / mass_per_length)
+
+
+def elastic_segment_count(length: float, links: int, ea: float, mass_per_length: float,
+                          dt: float, requested: int = 0) -> int:
+    """Number of elastic segments of a wire of ``length`` m in ``links`` rigid links: the
+    ``requested`` number, or (0) as many as the step resolves explicitly with a margin,
+    l >= 2 c dt (x = 4 (c dt / l)^2 <= 1), at least 1; at most links // 2 (a segment spans two
+    links or more: its slide sits between two nodes)."""
+    most = max(links // 2, 1)
+    if requested > 0:
+        return min(requested, most)
+    count = math.floor(length / (2.0 * wave_speed(ea, mass_per_length) * dt))
+    return min(max(count, 1), most)
+
+
+def slide_links(links: int, segments: int) -> list[int]:
+    """Index of the link that carries each elastic segment's slide joint: at the middle of
+    each segment, arc length (j + 1/2) L / n from the tip, so that the wire between two slides
+    (a node's mass) moves with the node below it."""
+    return [math.floor((j + 0.5) * links / segments + 0.5) for j in range(segments)]
+
+
+def axial_fundamental(length: float, ea: float, mass_per_length: float, hook_mass: float,
+                      payload_mass: float, sling_stiffness: float = math.inf) -> float:
+    """Lowest axial angular frequency (rad/s) of a uniform elastic rod fixed at the top with
+    a hook mass at its end, and the payload hung from the hook on a vertical spring (the
+    slings' vertical stiffness, N/m).
+
+    The rod u(x, t) = sin(kappa x) e^{i omega t}, kappa = omega / c, fixed at x = 0; at
+    x = L the end force EA u' = omega^2 M_e(omega) u with the end's effective mass
+    M_e = m_hook + M K / (K - M omega^2) (payload M on the spring K), so that
+
+        kappa L tan(kappa L) = mu L / M_e(omega),
+
+    the classical result (e.g. Timoshenko, Vibration Problems in Engineering, the bar with a
+    mass at its end) with the sling spring added. Solved for the lowest root below the
+    payload's own resonance on the slings and below the rod's first free quarter-wave.
+    """
+    c = wave_speed(ea, mass_per_length)
+
+    def end_mass(omega):
+        if math.isinf(sling_stiffness):
+            return hook_mass + payload_mass
+        return hook_mass + payload_mass * sling_stiffness / (sling_stiffness
+                                                             - payload_mass * omega**2)
+
+    def residual(omega):
+        q = omega * length / c
+        return q * math.tan(q) - mass_per_length * length / end_mass(omega)
+
+    top = 0.5 * math.pi * c / length
+    if not math.isinf(sling_stiffness):
+        top = min(top, math.sqrt(sling_stiffness / payload_mass))
+    return brentq(residual, 1e-9 * top, top * (1.0 - 1e-12), xtol=1e-14, rtol=1e-14)
