@@ -7,6 +7,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from seamujoco.hydro import wire
 from seamujoco.model import lift
 
 P = lift.LiftParameters()
@@ -97,8 +98,9 @@ def test_tension_while_paying_out_is_the_hanging_weight():
 
 
 def test_axial_bounce_period_in_air():
-    """2 pi sqrt(M / k), k = EA / L in series with the slings, M = payload + hook + a third
-    of the wire (5 %)."""
+    """The uniform rod with the hook at its end and the payload on the slings' vertical
+    stiffness, kappa L tan(kappa L) = mu L / M_e (seamujoco.hydro.wire.axial_fundamental):
+    1 % (the former single-spring model put the whole wire into the bounce)."""
     model, data, h = build()
     for _ in range(1000):
         step(model, data, h)
@@ -112,12 +114,9 @@ def test_axial_bounce_period_in_air():
     z = np.array(z) - np.mean(z)
     t = np.array(t)
     up = np.flatnonzero((z[:-1] < 0) & (z[1:] >= 0))
-    # wire and four slings (at cos a = drop / L_s from the vertical) in series
-    drop = math.sqrt(P.sling_length**2 - 0.5)
-    slings = 4 * P.sling_ea * (drop / P.sling_length) ** 2 / P.sling_length
-    k = 1.0 / (P.wire_length / P.wire_ea + 1.0 / slings)
-    mass = P.payload_mass + P.hook_mass + P.wire_mass_per_length * P.wire_length / 3
-    assert np.diff(t[up]).mean() == pytest.approx(2 * math.pi * math.sqrt(mass / k), rel=0.05)
+    omega = wire.axial_fundamental(P.wire_length, P.wire_ea, P.wire_mass_per_length,
+                                   P.hook_mass, P.payload_mass, P.slings_vertical_stiffness)
+    assert np.diff(t[up]).mean() == pytest.approx(2 * math.pi / omega, rel=0.01)
 
 
 def test_slings_go_slack_and_snap():

@@ -1,0 +1,133 @@
+"""The wire's axial dynamics (issue 17): the lumped-mass wire against the continuum theory and
+against MoorDyn with the same wire, hook, sling and payload data (tests/moordyn_peer.py), in
+air and fully submerged, at 20, 100 and 500 m of wire."""
+
+import math
+
+import moordyn_peer as peer
+import mujoco
+import numpy as np
+import pytest
+
+from seamujoco.hydro import wire
+from seamujoco.model import lift
+
+RHO = peer.RHO_WATER
+# wire length (m), rigid links, MoorDyn segments
+CASES = [(20.0, 10, 10), (100.0, 20, 25), pytest.param(500.0, 50, 50, marks=pytest.mark.slow)]
+MEDIA = [False, True]  # in air, submerged
+
+
+def crossings_window(t, x):
+    """First and last upward crossing of x about its mean (a whole number of periods)."""
+    x = x - x.mean()
+    up = np.flatnonzero((x[:-1] < 0) & (x[1:] >= 0))
+    return t[up[0]], t[up[-1]]
+
+
+@pytest.mark.parametrize("length,links", [(20.0, 10), (100.0, 20), (500.0, 50)])
+@pytest.mark.parametrize("submerged", MEDIA)
+def test_bounce_period_is_the_rod_with_an_end_mass(length, links, submerged):
+    """The first axial period against the exact continuum result kappa L tan kappa L =
+    mu L / M_e (seamujoco.hydro.wire.axial_fundamental: wire mass distributed, hook at its end,
+    payload with its added mass on the slings' vertical stiffness), 0.5 %."""
+    p = peer.parameters(length, links)
+    payload = p.payload_mass + (0.68 * RHO * np.prod(p.payload_size) if submerged else 0.0)
+    omega = wire.axial_fundamental(length, p.wire_ea, p.wire_mass_per_length, p.hook_mass,
+                                   payload, p.slings_vertical_stiffness)
+    ours = peer.run_ours(p, submerged, 3.0, strain_fraction=0.5)
+    assert peer.period(ours["t"], ours["payload"][:, 2]) == pytest.approx(2 * math.pi / omega,
+                                                                          rel=0.005)
+    # the old single-spring model carried the whole wire in the bounce: its period differs
+    # from the theory by more than this test's tolerance at 500 m
+    if length == 500.0:
+        lumped = 2 * math.pi * math.sqrt((payload + p.hook_mass + p.wire_mass_per_length
+                                          * length) / p.axial_stiffness(length))
+        assert abs(lumped * omega / (2 * math.pi) - 1.0) > 0.05
+
+
+@pytest.mark.parametrize("length,links,segments", CASES)
+@pytest.mark.parametrize("submerged", MEDIA)
+def test_hanging_wire_agrees_with_moordyn(length, links, segments, submerged):
+    """Released from half its static strain: the mean tip tension over whole bounce periods
+    (the static tension) within 0.5 %, the bounce period within 2 %; released at rest with the
+    wire tilted (0.5 m at the hook): the pendulum period within 1 %."""
+    p = peer.parameters(length, links)
+    ours = peer.run_ours(p, submerged, 6.0, strain_fraction=0.5)
+    theirs = peer.run_moordyn(p, submerged, 6.0, segments, strain_fraction=0.5)
+    for run in (ours, theirs):
+        start, end = crossings_window(run["t"], run["payload"][:, 2])
+        keep = (run["t"] >= start) & (run["t"] < end)
+        run["static"] = run["tension"][keep].mean()
+    assert ours["static"] == pytest.approx(theirs["static"], rel=0.005)
+    assert peer.period(ours["t"], ours["payload"][:, 2]) == pytest.approx(
+        peer.period(theirs["t"], theirs["payload"][:, 2]), rel=0.02)
+
+    tilt = 0.5 / length
+    swing = 2 * math.pi * math.sqrt((length + 2.4) / 9.81) * (1.3 if submerged else 1.0)
+    ours = peer.run_ours(p, submerged, 2.2 * swing, tilt=tilt)
+    theirs = peer.run_moordyn(p, submerged, 2.2 * swing, segments, tilt=tilt, dt_out=0.02)
+    assert peer.period(ours["t"], ours["payload"][:, 0]) == pytest.approx(
+        peer.period(theirs["t"], theirs["payload"][:, 0]), rel=0.01)
+
+
+@pytest.mark.parametrize("length,links,segments", CASES)
+@pytest.mark.parametrize("submerged", MEDIA)
+def test_snap_after_slack_agrees_with_moordyn(length, links, segments, submerged):
+    """The hook and payload released 5 cm above the unstretched wire (slack): the snap's peak
+    tip tension within 10 % of MoorDyn's. (Slack wire, not slack slings: MoorDyn's internal
+    damping also acts on a slack line, in compression, which on the light hook between slack
+    slings brakes the fall by a third; seamujoco's ropes exert nothing while slack.)"""
+    p = peer.parameters(length, links)
+    state = {"strain_fraction": 0.0, "wire_slack": 0.05}
+    ours = peer.run_ours(p, submerged, 1.5, **state)
+    theirs = peer.run_moordyn(p, submerged, 1.5, segments, **state)
+    assert ours["tension"][:10].max() < 0.05 * ours["tension"].max()  # slack at first
+    assert ours["tension"].max() == pytest.approx(theirs["tension"].max(), rel=0.10)
+
+
+def test_axial_wave_travels_down_the_wire_at_its_speed():
+    """500 m of wire lowered at 1 m/s (the crane tip and everything below it moving down
+    together, statically loaded) whose top stops at once: the tension step v sqrt(EA mu)
+    reaches the last elastic segment (centred l / 2 above the hook) after (L - l / 2) / c,
+    c = sqrt(EA / mu); its half-height instant within 5 % of L / c. Undamped: the stiffness-
+    proportional damper of 2 % at the bounce (beta = 0.01 s) overdamps the front's
+    frequencies, c / l ~ 300 rad/s."""
+    length, links = 500.0, 50
+    p = peer.parameters(length, links, wire_damping_ratio=0.0)
+    spec = mujoco.MjSpec()
+    spec.compiler.degree = False
+    spec.option.timestep = 0.0005
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    carrier = spec.worldbody.add_body(name="carrier", pos=[0, 0, 600])
+    carrier.add_joint(name="carrier", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1])
+    carrier.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.1, 0, 0], mass=1e10)
+    carrier.gravcomp = 1.0  # moving at a constant speed, not falling
+    lift.add_lift(spec, carrier, p)
+    m = spec.compile()
+    d = mujoco.MjData(m)
+    h = lift.resolve(m, p)
+    lift.place_payload(m, d, p)
+    carrier_dof = m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "carrier")]
+    speed = 1.0
+    d.qvel[carrier_dof] = -speed
+    d.qvel[h.payload_dof + 2] = -speed
+    for _ in range(200):  # moving steadily
+        lift.step(m, d, h, p)
+    before = lift.segment_tensions(d, h)[-1]
+    # the top stops: the carrier, and with it the links above the first slide; everything
+    # below goes on (the first slide's stretch rate takes the difference)
+    d.qvel[carrier_dof] = 0.0
+    d.qvel[h.slide_dofs[0]] = speed
+    stop = d.time
+    times, bottom = [], []
+    for _ in range(round(0.3 / m.opt.timestep)):
+        lift.step(m, d, h, p)
+        times.append(d.time - stop)
+        bottom.append(lift.segment_tensions(d, h)[-1] - before)
+    times, bottom = np.array(times), np.array(bottom)
+    c = wire.wave_speed(p.wire_ea, p.wire_mass_per_length)
+    step = speed * math.sqrt(p.wire_ea * p.wire_mass_per_length)
+    arrival = times[np.argmax(bottom >= 0.5 * step)]
+    assert bottom[times < 0.5 * length / c].max() < 0.05 * step  # nothing before the front
+    assert arrival == pytest.approx(length / c, rel=0.05)
