@@ -23,13 +23,74 @@ import math
 
 from scipy.optimize import brentq
 
+from seamujoco._compiled import cached_njit
 
+
+@cached_njit()
 def implicitness(x: float) -> float:
     """theta in [0, 1] for a spring of x = (omega_max dt)^2: the stability bound
     1/2 - 2 / x with a margin of 0.1, and 0 (explicit, no numerical damping) where x <= 10/3."""
     if not x > 0.0:
         return 0.0
     return min(max(0.6 - 2.0 / x, 0.0), 1.0)
+
+
+@cached_njit()
+def series_stiffness(length, ea, slings_vertical):
+    """Vertical stiffness (N/m) of an unstretched wire ``length`` (m, EA in N) and the slings'
+    vertical stiffness in series: 1 / k = L / EA + 1 / k_slings."""
+    return 1.0 / (length / ea + 1.0 / slings_vertical)
+
+
+@cached_njit()
+def damping_beta(length, ea, mass_per_length, hook_mass, payload_mass, slings_vertical,
+                 damping_ratio):
+    """Stiffness-proportional damping beta = c / k (s) of every rope for a wire ``length``:
+    the ratio ``damping_ratio`` of critical for the hanging load (payload, hook, wire) on the
+    series stiffness, zeta = beta omega / 2 at the bounce: beta = 2 zeta sqrt(M / k)."""
+    hanging = payload_mass + hook_mass + mass_per_length * length
+    return 2.0 * damping_ratio * math.sqrt(hanging / series_stiffness(length, ea,
+                                                                      slings_vertical))
+
+
+@cached_njit()
+def hook_stiffness_ratio(length, count, dt, ea, mass_per_length, hook_mass, payload_mass,
+                         slings_vertical):
+    """x = (omega dt)^2 of the hook's own axial mode: the hook with the bottom half segment
+    between the last of ``count`` elastic segments (n EA / L) and the slings, against the
+    payload."""
+    segment = length / count
+    hook = hook_mass + 0.5 * mass_per_length * segment
+    slings = slings_vertical * (1.0 + hook / payload_mass)
+    return dt * dt * (count * ea / length + slings) / hook
+
+
+@cached_njit()
+def axial_coefficients(length, dt, ea, mass_per_length, hook_mass, payload_mass,
+                       slings_vertical, damping_ratio, out):
+    """Coefficients out (3, n) of n elastic segments of an unstretched wire ``length``:
+    stiffness k = n EA / L, the implicit coefficient B = theta dt k + c' (the damper's total
+    at low frequency: max(c, theta dt k), c = beta k) and the physical damper c' that remains
+    of it; theta from the segment's highest mode, 4 k / (mu l) for the interior nodes (k / m
+    of the hook and half a segment for a single segment), and the hook's for the last one."""
+    count = out.shape[1]
+    k = count * ea / length
+    segment = length / count
+    if count >= 2:
+        x = dt * dt * 4.0 * k / (mass_per_length * segment)
+    else:
+        x = dt * dt * k / (hook_mass + 0.5 * mass_per_length * segment)
+    c = damping_beta(length, ea, mass_per_length, hook_mass, payload_mass, slings_vertical,
+                     damping_ratio) * k
+    theta = implicitness(x)
+    last = max(theta, implicitness(hook_stiffness_ratio(
+        length, count, dt, ea, mass_per_length, hook_mass, payload_mass, slings_vertical)))
+    for j in range(count):
+        t = last if j == count - 1 else theta
+        implicit = max(c, t * dt * k)
+        out[0, j] = k
+        out[1, j] = implicit
+        out[2, j] = implicit - t * dt * k
 
 
 def wave_speed(ea: float, mass_per_length: float) -> float:
@@ -48,6 +109,16 @@ def elastic_segment_count(length: float, links: int, ea: float, mass_per_length:
         return min(requested, most)
     count = math.floor(length / (2.0 * wave_speed(ea, mass_per_length) * dt))
     return min(max(count, 1), most)
+
+
+def explicit_segment_limit(length: float, ea: float, mass_per_length: float,
+                           dt: float) -> int:
+    """The most elastic segments a wire of ``length`` m can have with each one integrated
+    explicitly at step dt (theta = 0: x = 4 (c dt / l)^2 <= 10/3, l >= 1.095 c dt), at
+    least 1. More would need the theta method, whose numerical damping and, through slack
+    and snap, whose accuracy a snap load cannot afford."""
+    return max(math.floor(length / (wave_speed(ea, mass_per_length) * dt)
+                          * math.sqrt(10.0 / 12.0)), 1)
 
 
 def slide_links(links: int, segments: int) -> list[int]:

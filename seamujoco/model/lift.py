@@ -119,14 +119,14 @@ class LiftParameters:
     def axial_stiffness(self, length: float) -> float:
         """Vertical stiffness (N/m) of an unstretched wire ``length`` and the slings in
         series, 1 / k = L / EA + 1 / (n k_s cos^2 a): what the payload bounces on."""
-        return 1.0 / (length / self.wire_ea + 1.0 / self.slings_vertical_stiffness)
+        return wire.series_stiffness(length, self.wire_ea, self.slings_vertical_stiffness)
 
     def damping_beta(self, length: float) -> float:
-        """Stiffness-proportional damping beta = c / k (s) of every spring for a wire
-        ``length``: the ratio ``wire_damping_ratio`` of critical for the load (payload, hook,
-        wire) on ``axial_stiffness``, zeta = beta omega / 2."""
-        hanging = self.payload_mass + self.hook_mass + self.wire_mass_per_length * length
-        return 2.0 * self.wire_damping_ratio * math.sqrt(hanging / self.axial_stiffness(length))
+        """Stiffness-proportional damping beta = c / k (s) of every rope for a wire
+        ``length`` (seamujoco.hydro.wire.damping_beta)."""
+        return wire.damping_beta(length, self.wire_ea, self.wire_mass_per_length,
+                                 self.hook_mass, self.payload_mass,
+                                 self.slings_vertical_stiffness, self.wire_damping_ratio)
 
     def elastic_segments(self, dt: float) -> int:
         """The number of elastic segments of the wire at its initial length for step dt."""
@@ -134,32 +134,23 @@ class LiftParameters:
                                           self.wire_mass_per_length, dt, self.axial_segments)
 
     def hook_stiffness_ratio(self, length: float, count: int, dt: float) -> float:
-        """x = (omega dt)^2 of the hook's own axial mode (hook and the bottom half segment
-        between the last wire segment and the slings, against the payload)."""
-        segment = length / count
-        hook = self.hook_mass + 0.5 * self.wire_mass_per_length * segment
-        k = count * self.wire_ea / length
-        slings = self.slings_vertical_stiffness * (1.0 + hook / self.payload_mass)
-        return dt * dt * (k + slings) / hook
+        """x = (omega dt)^2 of the hook's own axial mode (seamujoco.hydro.wire)."""
+        return wire.hook_stiffness_ratio(length, count, dt, self.wire_ea,
+                                         self.wire_mass_per_length, self.hook_mass,
+                                         self.payload_mass, self.slings_vertical_stiffness)
+
+    def axial_arguments(self) -> tuple:
+        """The wire's data in the order seamujoco.hydro.wire.axial_coefficients takes them
+        after (length, dt)."""
+        return (self.wire_ea, self.wire_mass_per_length, self.hook_mass, self.payload_mass,
+                self.slings_vertical_stiffness, self.wire_damping_ratio)
 
     def axial_coefficients(self, length: float, count: int, dt: float) -> np.ndarray:
         """Coefficients (3, count) of the wire's elastic segments for an unstretched
-        ``length``: stiffness k = n EA / L, the implicit coefficient B = theta dt k + c' (the
-        damper's total at low frequency: max(c, theta dt k), c = beta k) and the physical
-        damper c' that remains of it, theta from the segment's highest mode (the interior
-        nodes, 4 k / (mu l), or the hook's for the last segment; seamujoco.hydro.wire)."""
-        k = count * self.wire_ea / length
-        segment = length / count
-        if count >= 2:
-            x = dt * dt * 4.0 * k / (self.wire_mass_per_length * segment)
-        else:
-            x = dt * dt * k / (self.hook_mass + 0.5 * self.wire_mass_per_length * segment)
-        theta = np.full(count, wire.implicitness(x))
-        theta[-1] = max(theta[-1], wire.implicitness(self.hook_stiffness_ratio(length, count,
-                                                                                dt)))
-        c = self.damping_beta(length) * k
-        implicit = np.maximum(c, theta * dt * k)
-        return np.vstack([np.full(count, k), implicit, implicit - theta * dt * k])
+        ``length``: k, B, c' (seamujoco.hydro.wire.axial_coefficients)."""
+        out = np.zeros((3, count))
+        wire.axial_coefficients(length, dt, *self.axial_arguments(), out)
+        return out
 
 
 @dataclass(frozen=True)

@@ -20,6 +20,8 @@ from typing import Annotated, Literal
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
 from pydantic_core import PydanticCustomError
 
+from seamujoco.hydro.wire import explicit_segment_limit, wave_speed
+
 
 def _number(x: float) -> str:
     return f"{x:g}".replace("e+0", "e").replace("e+", "e").replace("e-0", "e-")
@@ -446,6 +448,11 @@ class CableSpec(_Spec):
     length_m: Range(0.1, 1.2e4) = 15.0
     """Initial unstretched length from the crane tip to the hook, m."""
     segments: Annotated[int, Field(ge=2, le=200)] = 20
+    """Rigid links of the wire (its swing and bending)."""
+    axial_segments: Annotated[int, Field(ge=0, le=100)] = 0
+    """Elastic segments of the wire's lumped-mass axial model, at most segments / 2; 0: as
+    many as the time step resolves explicitly, each at least 2 c dt long (c = sqrt(EA / mu),
+    seamujoco.hydro.wire)."""
     diameter_m: Range(0.001, 1.0) = 0.03
     mass_per_length_kg_m: Range(0.001, 1000.0) = 5.55
     """Default: the steel section of a 0.03 m rope, 7850 kg/m^3 x pi d^2 / 4 (conservative)."""
@@ -455,6 +462,14 @@ class CableSpec(_Spec):
     drag_normal: Coefficient = 1.2
     drag_tangential: Coefficient = 0.01
     hook_mass_kg: Range(1.0, 1.0e6) = 200.0
+
+    @model_validator(mode="after")
+    def _axial_within_links(self):
+        if self.axial_segments > self.segments // 2:
+            raise ValueError(f"axial_segments: must be at most segments "
+                             f"/ 2 = {self.segments // 2} (each elastic segment spans two "
+                             f"links or more)")
+        return self
 
 
 class SlingSpec(_Spec):
@@ -589,6 +604,19 @@ class Scenario(EnvironmentSpec):
     @model_validator(mode="after")
     def _run_consistent(self) -> Scenario:
         dt = self.solver.timestep_s
+        cable = self.cable
+        if cable.axial_segments:
+            most = explicit_segment_limit(cable.length_m, cable.ea_N,
+                                          cable.mass_per_length_kg_m, dt)
+            if cable.axial_segments > most:
+                c = wave_speed(cable.ea_N, cable.mass_per_length_kg_m)
+                raise ValueError(
+                    f"cable.axial_segments: {cable.axial_segments} segments of "
+                    f"{cable.length_m / cable.axial_segments:.3g} m are too short for "
+                    f"solver.timestep_s = {dt} s: each must be at least 1.1 c dt = "
+                    f"{1.0954 * c * dt:.3g} m long (c = {c:.0f} m/s, the wire's axial wave "
+                    f"speed); use at most {most}, 0 (as many as the step allows) or a shorter "
+                    f"time step")
         if self.duration_s < dt:
             raise ValueError(f"duration_s: {self.duration_s} s is less than one time step "
                              f"(solver.timestep_s = {dt} s)")

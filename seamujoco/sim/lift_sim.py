@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 
 from seamujoco.environment import Environment, SpecLevel
-from seamujoco.hydro import _lift_kernel
+from seamujoco.hydro import _lift_kernel, wire
 from seamujoco.model import lift
 
 
@@ -107,6 +107,7 @@ class LiftLoads:
         index = _lift_kernel.PARAM_INDEX
         self._segment, self._payout = index["segment"], index["payout_speed"]
         self.axial = np.zeros((3, self.h.axial_segments))  # the segments' k, B, c'
+        self._axial_arguments = (model.opt.timestep, *params.axial_arguments(), self.axial)
         h, d = self.h, data
         # the kernel's arrays after t: views into MjData and our own, the same every step
         self._arguments = (
@@ -135,8 +136,7 @@ class LiftLoads:
     def _follow_length(self) -> None:
         p, length = self.p, self.length
         self.params[self._segment] = length / p.segments
-        self.axial[:] = p.axial_coefficients(length, self.h.axial_segments,
-                                             self.model.opt.timestep)
+        wire.axial_coefficients(length, *self._axial_arguments)
 
     def set_length(self, length: float) -> None:
         """The wire's unstretched length between two steps (seamujoco.model.lift
