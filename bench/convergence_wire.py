@@ -18,13 +18,12 @@ import time
 
 import mujoco
 import numpy as np
+import yardstick
 
 from seamujoco import Environment
 from seamujoco.hydro import wire
 from seamujoco.model import lift
 from seamujoco.sim.lift_sim import LiftSimulation
-
-import yardstick
 
 RHO = 1025.0
 
@@ -76,7 +75,7 @@ def main() -> None:
         rows = []
         most = min(wire.explicit_segment_limit(length, 6.0e7, 5.55, dt), links // 2)
         counts = sorted({c for c in (1, 2, 4, 8, 16, 32) if c <= most} | {most})
-        for count in [0] + counts:
+        for count in [0, *counts]:
             p = lift.LiftParameters(wire_length=length, segments=links, axial_segments=count)
             omega = wire.axial_fundamental(length, p.wire_ea, p.wire_mass_per_length,
                                            p.hook_mass, payload, p.slings_vertical_stiffness)
