@@ -5,12 +5,13 @@ air and fully submerged, at 20, 100 and 500 m of wire."""
 import math
 
 import moordyn_peer as peer
-import mujoco
 import numpy as np
 import pytest
 
+from seamujoco import Environment
 from seamujoco.hydro import wire
 from seamujoco.model import lift
+from seamujoco.sim.lift_sim import LiftSimulation
 
 RHO = peer.RHO_WATER
 # wire length (m), rigid links, MoorDyn segments
@@ -86,48 +87,30 @@ def test_snap_after_slack_agrees_with_moordyn(length, links, segments, submerged
     assert ours["tension"].max() == pytest.approx(theirs["tension"].max(), rel=0.10)
 
 
-def test_axial_wave_travels_down_the_wire_at_its_speed():
-    """500 m of wire lowered at 1 m/s (the crane tip and everything below it moving down
-    together, statically loaded) whose top stops at once: the tension step v sqrt(EA mu)
-    reaches the last elastic segment (centred l / 2 above the hook) after (L - l / 2) / c,
-    c = sqrt(EA / mu); its half-height instant within 5 % of L / c. Undamped: the stiffness-
-    proportional damper of 2 % at the bounce (beta = 0.01 s) overdamps the front's
-    frequencies, c / l ~ 300 rad/s."""
-    length, links = 500.0, 50
+def test_a_winch_stop_travels_down_the_wire_at_its_speed():
+    """500 m of wire lowered at 1 m/s by the winch, which then stops at once: the tension step
+    v sqrt(EA mu) reaches the last elastic segment (centred l / 2 above the hook) after
+    (L - l / 2) / c, c = sqrt(EA / mu): its half-height instant within 5 % of L / c, and
+    before half that time the bottom has seen less than a tenth of it. Undamped: the stiffness-proportional damper of 2 % at the
+    bounce (beta = 0.01 s) overdamps the front's frequencies, c / l ~ 300 rad/s."""
+    length, links, speed = 500.0, 50, 1.0
     p = peer.parameters(length, links, wire_damping_ratio=0.0)
-    spec = mujoco.MjSpec()
-    spec.compiler.degree = False
-    spec.option.timestep = 0.0005
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    carrier = spec.worldbody.add_body(name="carrier", pos=[0, 0, 600])
-    carrier.add_joint(name="carrier", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1])
-    carrier.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.1, 0, 0], mass=1e10)
-    carrier.gravcomp = 1.0  # moving at a constant speed, not falling
-    lift.add_lift(spec, carrier, p)
-    m = spec.compile()
-    d = mujoco.MjData(m)
-    h = lift.resolve(m, p)
-    lift.place_payload(m, d, p)
-    carrier_dof = m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "carrier")]
-    speed = 1.0
-    d.qvel[carrier_dof] = -speed
-    d.qvel[h.payload_dof + 2] = -speed
-    for _ in range(200):  # moving steadily
-        lift.step(m, d, h, p)
-    before = lift.segment_tensions(d, h)[-1]
-    # the top stops: the carrier, and with it the links above the first slide; everything
-    # below goes on (the first slide's stretch rate takes the difference)
-    d.qvel[carrier_dof] = 0.0
-    d.qvel[h.slide_dofs[0]] = speed
-    stop = d.time
+    sim = LiftSimulation(Environment.realise({}), p, dt=0.001, base=(0.0, 0.0, 600.0))
+    dt = sim.model.opt.timestep
+    ramp = 3.0  # a smooth start to 1 m/s, slow against the 1.4 s bounce, then steadily
+    for k in range(round(3.5 / dt)):
+        sim.payout_speed = speed * 0.5 * (1.0 - math.cos(math.pi * min(1.0, k * dt / ramp)))
+        sim.step()
+    before = lift.segment_tensions(sim.data, sim.h)[-1]
+    sim.payout_speed = 0.0  # the winch stops
     times, bottom = [], []
-    for _ in range(round(0.3 / m.opt.timestep)):
-        lift.step(m, d, h, p)
-        times.append(d.time - stop)
-        bottom.append(lift.segment_tensions(d, h)[-1] - before)
+    for k in range(round(0.3 / dt)):
+        sim.step()
+        times.append((k + 1) * dt)
+        bottom.append(lift.segment_tensions(sim.data, sim.h)[-1] - before)
     times, bottom = np.array(times), np.array(bottom)
     c = wire.wave_speed(p.wire_ea, p.wire_mass_per_length)
     step = speed * math.sqrt(p.wire_ea * p.wire_mass_per_length)
     arrival = times[np.argmax(bottom >= 0.5 * step)]
-    assert bottom[times < 0.5 * length / c].max() < 0.05 * step  # nothing before the front
+    assert np.abs(bottom[times < 0.5 * length / c]).max() < 0.1 * step
     assert arrival == pytest.approx(length / c, rel=0.05)

@@ -27,7 +27,7 @@ from seamujoco.hydro.payload import drag_force, splash_forces, submerged_box, wa
 PARAMS = ("rho", "rho_air", "g", "depth", "wheeler", "size_x", "size_y", "size_z",
           "cd_x", "cd_y", "cd_z", "ca", "cs", "ce", "slam_depth", "wind_cd",
           "wire_d", "wire_cn", "wire_ct", "segment", "wind_cos", "wind_sin",
-          "timestep", "payout_speed", "current_z0", "current_dz", "wind_dz")
+          "timestep", "payout_speed", "current_z0", "current_dz", "wind_dz", "payout_rate")
 PARAM_INDEX = {name: i for i, name in enumerate(PARAMS)}
 # diagnostics written each step
 OUTPUTS = ("submerged_volume_m3", "submerged_fraction", "depth_m", "lowest_depth_m",
@@ -80,11 +80,18 @@ def _wind_speed(mean, amp, series, dz, z):
 def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, wire, xpos, xmat,
                       xipos, cvel, subtree_com, rootid, xfrc, mass_matrix, am_index, qpos, qvel,
                       qfrc_applied, axial, slide_qpos, slide_dof, slide_diagonal, top_links,
-                      body_mass, tension, out):
+                      body_mass, material_lag, tension, out):
     """Payload and wire loads into xfrc (nbody, 6), the payload's added mass into
     mass_matrix (MuJoCo's M, at the indices am_index (3,) of its translational diagonal), the
     wire segments' springs and dampers (``wire_springs_kernel``); diagnostics into out (see
     OUTPUTS).
+
+    The winch pays out into every segment alike, so that the links are not material points
+    while it runs: the material at a link moves faster along the wire than the link, by
+    (1 - f) u (u the payout speed, f the fraction of the segments above the link:
+    material_lag = 1 - f). A change of u is then felt by the link as the inertial force
+    -m (1 - f) du/dt along the wire, down (p[payout_rate] = du/dt): without it a stop of the
+    winch would stop all the wire at once instead of sending the stop down it as a wave.
 
     payload: body id; wire (N,) body ids of the links; the other arrays are MjData's / MjModel's
     (xpos, xipos (nbody, 3), xmat (nbody, 9), cvel (nbody, 6), subtree_com (nbody, 3),
@@ -185,9 +192,11 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
         un = math.sqrt(nx * nx + ny * ny + nz * nz)
         qn = 0.5 * density * seg * cn * d_w * un
         qt = 0.5 * density * seg * ct * math.pi * d_w * abs(ut) * ut
-        xfrc[b, 0] = qn * nx + qt * ex
-        xfrc[b, 1] = qn * ny + qt * ey
-        xfrc[b, 2] = qn * nz + qt * ez + lift_z
+        # the material's lag behind the winch (see above), up the link's axis when du/dt > 0
+        lag = body_mass[b] * material_lag[i] * p[27]
+        xfrc[b, 0] = qn * nx + qt * ex + lag * ex
+        xfrc[b, 1] = qn * ny + qt * ey + lag * ey
+        xfrc[b, 2] = qn * nz + qt * ez + lift_z + lag * ez
         xfrc[b, 3] = 0.0
         xfrc[b, 4] = 0.0
         xfrc[b, 5] = 0.0

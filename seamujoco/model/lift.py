@@ -167,6 +167,7 @@ class LiftHandles:
     slide_qpos: np.ndarray  # (n,) their qpos addresses
     slide_diagonal: np.ndarray  # (n,) their diagonal entries in MuJoCo's M
     top_links: np.ndarray  # body ids of the links above the first slide (they stay at the tip)
+    material_lag: np.ndarray  # (N,) per link: 1 - the fraction of the elastic segments above it
     tension: np.ndarray  # (2 n + 1,) per step: spring tensions, dt B, weight of the top links
 
     @property
@@ -339,6 +340,8 @@ def resolve(model: mujoco.MjModel, p: LiftParameters) -> LiftHandles:
         slide_diagonal=np.array([model.M_rowadr[v] + model.M_rownnz[v] - 1 for v in dofs],
                                 dtype=np.int64),
         top_links=wire_ids[:list(wire_ids).index(first)],
+        material_lag=np.array([1.0 - sum(1 for j in wire.slide_links(p.segments, len(slides))
+                                         if j <= i) / len(slides) for i in range(p.segments)]),
         tension=np.zeros(2 * len(slides) + 1))
 
 

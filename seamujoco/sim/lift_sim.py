@@ -95,7 +95,7 @@ class LiftLoads:
             wire_ct=c.wire_drag_tangential, segment=params.wire_length / params.segments,
             wind_cos=math.cos(wind.direction), wind_sin=math.sin(wind.direction),
             timestep=model.opt.timestep, payout_speed=0.0, current_z0=bottom,
-            current_dz=zc[1] - zc[0], wind_dz=zw[1] - zw[0])
+            current_dz=zc[1] - zc[0], wind_dz=zw[1] - zw[0], payout_rate=0.0)
         self.params = np.array([values[name] for name in _lift_kernel.PARAMS], float)
         self.out = np.zeros(len(_lift_kernel.OUTPUTS))
         dof = self.h.payload_dof
@@ -106,6 +106,8 @@ class LiftLoads:
         self.rootid = np.asarray(model.body_rootid, dtype=np.int64)
         index = _lift_kernel.PARAM_INDEX
         self._segment, self._payout = index["segment"], index["payout_speed"]
+        self._payout_rate = index["payout_rate"]
+        self._last_payout = 0.0
         self.axial = np.zeros((3, self.h.axial_segments))  # the segments' k, B, c'
         self._axial_arguments = (model.opt.timestep, *params.axial_arguments(), self.axial)
         h, d = self.h, data
@@ -115,7 +117,7 @@ class LiftLoads:
             self.h.payload, self.h.wire_ids, d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com,
             self.rootid, d.xfrc_applied, d.M, self.am_index, d.qpos, d.qvel, d.qfrc_applied,
             self.axial, h.slide_qpos, h.slide_dofs, h.slide_diagonal, h.top_links,
-            model.body_mass, h.tension, self.out)
+            model.body_mass, h.material_lag, h.tension, self.out)
         self.length = lift.wire_length(model, self.h, params)
         self._follow_length()
 
@@ -151,7 +153,11 @@ class LiftLoads:
         self.set_length(self.length + delta)
 
     def apply(self, t: float, payout_speed: float = 0.0) -> None:
+        """The loads of the step about to be taken with ``payout_speed`` (once per step: the
+        change of the payout speed since the last call is the winch's acceleration)."""
         self.params[self._payout] = payout_speed
+        self.params[self._payout_rate] = (payout_speed - self._last_payout) / self.model.opt.timestep
+        self._last_payout = payout_speed
         _lift_kernel.lift_loads_kernel(t, *self._arguments)
 
     @property
