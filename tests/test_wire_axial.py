@@ -91,8 +91,9 @@ def test_a_winch_stop_travels_down_the_wire_at_its_speed():
     """500 m of wire lowered at 1 m/s by the winch, which then stops at once: the tension step
     v sqrt(EA mu) reaches the last elastic segment (centred l / 2 above the hook) after
     (L - l / 2) / c, c = sqrt(EA / mu): its half-height instant within 5 % of L / c, and
-    before half that time the bottom has seen less than a tenth of it. Undamped: the stiffness-proportional damper of 2 % at the
-    bounce (beta = 0.01 s) overdamps the front's frequencies, c / l ~ 300 rad/s."""
+    before half that time the bottom has seen less than a tenth of it. Undamped: the
+    stiffness-proportional damper of 2 % at the bounce (beta = 0.01 s) overdamps the front's
+    frequencies, c / l ~ 300 rad/s."""
     length, links, speed = 500.0, 50, 1.0
     p = peer.parameters(length, links, wire_damping_ratio=0.0)
     sim = LiftSimulation(Environment.realise({}), p, dt=0.001, base=(0.0, 0.0, 600.0))
