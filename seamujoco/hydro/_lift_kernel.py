@@ -79,12 +79,12 @@ def _wind_speed(mean, amp, series, dz, z):
 @cached_njit(fastmath={"contract"})
 def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, wire, xpos, xmat,
                       xipos, cvel, subtree_com, rootid, xfrc, mass_matrix, am_index, qpos, qvel,
-                      qfrc_applied, axial, slide_qpos, slide_dof, slide_diagonal, top_links,
-                      body_mass, material_lag, tension, out):
+                      qfrc_applied, axial, slide_qpos, slide_dof, top_links, body_mass,
+                      material_lag, top_weight, out):
     """Payload and wire loads into xfrc (nbody, 6), the payload's added mass into
     mass_matrix (MuJoCo's M, at the indices am_index (3,) of its translational diagonal), the
-    wire segments' springs and dampers (``wire_springs_kernel``); diagnostics into out (see
-    OUTPUTS).
+    winch's share of the wire segments' stretch rate (``wire_payout_kernel``); diagnostics into
+    out (see OUTPUTS).
 
     The winch pays out into every segment alike, so that the links are not material points
     while it runs: the material at a link moves faster along the wire than the link, by
@@ -201,11 +201,9 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
         xfrc[b, 4] = 0.0
         xfrc[b, 5] = 0.0
 
-    # ---- the wire's tension-only springs and dampers (after the links' loads: the top
-    # links' weight less their buoyancy goes into the tip tension) --------------------------
-    wire_springs_kernel(axial, p[23], p[22], g, slide_qpos, slide_dof, slide_diagonal,
-                        top_links, body_mass, xfrc, qpos, qvel, mass_matrix, qfrc_applied,
-                        tension)
+    # ---- the winch in the segments' dampers; the top links' weight less their loads ------
+    wire_payout_kernel(axial, p[23], g, slide_qpos, slide_dof, top_links, body_mass, xfrc,
+                       qpos, qfrc_applied, top_weight)
 
     out[0], out[1], out[2], out[3] = volume, fraction, zeta0 - cz, lowest
     out[4], out[5], out[6], out[7] = buoy, drag[0], drag[1], drag[2]
@@ -214,46 +212,27 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
 
 
 @cached_njit()
-def wire_springs_kernel(axial, payout_speed, dt, g, slide_qpos, slide_dof, slide_diagonal,
-                        top_links, body_mass, xfrc, qpos, qvel, mass_matrix, qfrc_applied,
-                        tension):
-    """The wire's n elastic segments after mj_step1 (seamujoco.model.lift): each a
-    tension-only spring and damper on its slide's coordinate s (the stretch), integrated by
-    the theta method (seamujoco.hydro.wire),
+def wire_payout_kernel(axial, payout_speed, g, slide_qpos, slide_dof, top_links, body_mass,
+                       xfrc, qpos, qfrc_applied, top_weight):
+    """After mj_step1: what the wire's segments need besides their limits (seamujoco.model
+    .lift). A segment's damper acts on its stretch rate s' - u, u = payout / n the rate the
+    winch adds to its unstretched length, while the limit's damper sees s': the difference
+    +c' u into qfrc_applied[dof] while the segment is stretched (s > 0). top_weight[0]: the
+    weight of the links above the first slide less their vertical loads (xfrc z), for the
+    tension at the tip.
 
-        T = k (s + theta dt s'_1) + c' (s'_1 - u) = T_e + dt B a,
-        T_e = k s + B s'_0 - c' u,   B = theta dt k + c',
-
-    s'_0, s'_1 the slide's velocity at the step's start and end, a its acceleration, u =
-    payout / n the rate the winch adds to each segment's unstretched length. Where T_e > 0:
-    -T_e into qfrc_applied[dof] and dt B onto the diagonal of M (the caller re-factorises
-    it); else the segment is slack and exerts nothing.
-
-    axial (3, n): rows k (N/m), B and c' (N s/m); slide_qpos, slide_dof, slide_diagonal (n,)
-    the slides' qpos addresses, dofs and diagonal entries of M; top_links the links above the
-    first slide. tension (2 n + 1,) out: T_e, dt B (0 where slack), and the top links'
-    weight less their vertical loads (xfrc z, N), for the tension at the tip.
+    axial (3, n): rows k (N/m), B and c' (N s/m); slide_qpos, slide_dof (n,) the slides' qpos
+    addresses and dofs; top_links the links above the first slide.
     """
     n = slide_dof.shape[0]
     u = payout_speed / n
     for j in range(n):
-        k, b, c = axial[0, j], axial[1, j], axial[2, j]
-        dof = slide_dof[j]
-        t = k * qpos[slide_qpos[j]] + b * qvel[dof] - c * u
-        if t > 0.0:
-            qfrc_applied[dof] = -t
-            mass_matrix[slide_diagonal[j]] += dt * b
-            tension[j] = t
-            tension[n + j] = dt * b
-        else:
-            qfrc_applied[dof] = 0.0
-            tension[j] = 0.0
-            tension[n + j] = 0.0
+        qfrc_applied[slide_dof[j]] = axial[2, j] * u if qpos[slide_qpos[j]] > 0.0 else 0.0
     top = 0.0
     for i in range(top_links.shape[0]):
         b = top_links[i]
         top += body_mass[b] * g - xfrc[b, 2]
-    tension[2 * n] = top
+    top_weight[0] = top
 
 
 @cached_njit()

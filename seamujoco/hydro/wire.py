@@ -93,6 +93,41 @@ def axial_coefficients(length, dt, ea, mass_per_length, hook_mass, payload_mass,
         out[2, j] = implicit - t * dt * k
 
 
+@cached_njit()
+def limit_parameters(stiffness, implicit, inverse_weight, dt, solref, solimp):
+    """solref (2,) and solimp (5,) of a MuJoCo limit constraint that is exactly a spring of
+    ``stiffness`` (N/m) with the implicit coefficient B = ``implicit`` (N s/m; theta dt k +
+    c), integrated by the theta method at step dt; inverse_weight is MuJoCo's approximate
+    inverse inertia A0 of the constraint (tendon_invweight0 / dof_invweight0), of which its
+    compliance R = (1 - d) / d A0 is made.
+
+    MuJoCo's soft limit: f = (a_ref - a0) / (A + R), a_ref = -b v - k' d r; the spring: f =
+    (k r + B v + B dt a0) / (1 + B dt A). Equal for R = 1 / (B dt), b = 1 / dt, k' d = k /
+    (B dt): d = A0 B dt / (1 + A0 B dt), solref = (-d k / (B dt), -d / dt) in MuJoCo's direct
+    form (k' = -solref[0] / d^2, b = -solref[1] / d), solimp = (d, d, ...) a constant
+    impedance. MuJoCo keeps d in [1e-4, 0.9999]: B is raised to what d = 1e-4 needs."""
+    b = max(implicit, 1.0001e-4 / (inverse_weight * dt))
+    x = inverse_weight * b * dt
+    d = x / (1.0 + x)
+    solref[0] = -d * stiffness / (b * dt)
+    solref[1] = -d / dt
+    solimp[0] = d
+    solimp[1] = d
+    solimp[2] = 0.001
+    solimp[3] = 0.5
+    solimp[4] = 2.0
+
+
+@cached_njit()
+def set_segment_limits(axial, inverse_weight, dt, joints, jnt_solref, jnt_solimp):
+    """The elastic segments' limits (``limit_parameters``) from their coefficients axial
+    (3, n) (``axial_coefficients``), for the slide joints ``joints`` (n,) of MuJoCo's model
+    (its jnt_solref (njnt, 2), jnt_solimp (njnt, 5)); inverse_weight (n,) their A0."""
+    for j in range(joints.shape[0]):
+        limit_parameters(axial[0, j], axial[1, j], inverse_weight[j], dt,
+                         jnt_solref[joints[j]], jnt_solimp[joints[j]])
+
+
 def wave_speed(ea: float, mass_per_length: float) -> float:
     """Axial wave speed c = sqrt(EA / mu), m/s."""
     return math.sqrt(ea / mass_per_length)

@@ -8,14 +8,16 @@ luff tilts the boom about the slewing frame's y (0 = horizontal, positive = boom
 
 Wire: N rigid links joined by ball joints (bending free, negligible bending stiffness) hang from
 the crane tip; its axial elasticity and mass are a lumped-mass line (seamujoco.hydro.wire):
-n elastic segments, each a slide joint along its link at the middle of the segment, with a
-tension-only spring and damper T = max(k s + c s', 0), k = n EA / L, on the joint's
-coordinate s (its stretch; a joint spring would push when the wire is slack, and the chain,
-compressed, buckles). The wire between two slides moves with the node below it, as the mass
-of a lumped-mass line does; the top half segment stays with the tip. n is as many segments as
-the time step resolves explicitly (segment length >= 2 c dt, c the axial wave speed) or the
-``axial_segments`` asked for; a segment the step cannot resolve is integrated by the theta
-method (its implicit part theta dt^2 k added to the mass matrix, see seamujoco.hydro.wire).
+n elastic segments, each a slide joint along its link at the middle of the segment whose
+coordinate s is the segment's stretch, with a tension-only spring and damper T = k s + c s',
+k = n EA / L, T >= 0 (a joint spring would push when the wire is slack, and the chain,
+compressed, buckles): the slide's limit at s = 0, parameterised like the slings' (below) to
+be exactly that spring, so that MuJoCo's solver finds the slack and taut segments together
+with the slings within the step. The wire between two slides moves with the node below it, as
+the mass of a lumped-mass line does; the top half segment stays with the tip. n is as many
+segments as the time step resolves explicitly (segment length >= 2 c dt, c the axial wave
+speed) or the ``axial_segments`` asked for; a segment the step cannot resolve (a wire hauled
+in) is integrated by the theta method (seamujoco.hydro.wire).
 The unstretched length L is changed continuously by the winch (``set_wire_length``: all links
 lengthen while the slides take the difference back), so the tension does not jump.
 
@@ -46,7 +48,7 @@ import mujoco
 import numpy as np
 
 from seamujoco.hydro import wire
-from seamujoco.hydro._lift_kernel import set_wire_length_kernel, wire_springs_kernel
+from seamujoco.hydro._lift_kernel import set_wire_length_kernel, wire_payout_kernel
 
 SLINGS = 4
 
@@ -58,7 +60,10 @@ class LiftParameters:
     (0 = boom horizontal, positive up), rad; its servos hold the angles in ``data.ctrl``
     (slew, luff). payload_cog (3,) is the payload's centre of gravity from its box centre.
     segments: rigid links of the wire (its bending and swing); axial_segments: elastic
-    segments (0: as many as the time step resolves explicitly, see seamujoco.hydro.wire).
+    segments (0: as many as the time step resolves explicitly at ``shortest_length``, the
+    shortest wire the run will reach, default wire_length; see seamujoco.hydro.wire: hauled
+    in shorter, the segments fall to the theta method, whose snap loads are not to be
+    trusted).
     wire_damping_ratio: the axial damping as a ratio of critical for the load on the wire and
     slings, as a stiffness-proportional damper c = beta k of every spring (wire segments and
     slings alike), beta = 2 zeta sqrt(M / k_vertical).
@@ -79,6 +84,7 @@ class LiftParameters:
     wire_length: float = 15.0
     segments: int = 10
     axial_segments: int = 0
+    shortest_length: float | None = None
     wire_diameter: float = 0.03
     wire_mass_per_length: float = 5.55
     wire_ea: float = 6.0e7
@@ -129,8 +135,9 @@ class LiftParameters:
                                  self.slings_vertical_stiffness, self.wire_damping_ratio)
 
     def elastic_segments(self, dt: float) -> int:
-        """The number of elastic segments of the wire at its initial length for step dt."""
-        return wire.elastic_segment_count(self.wire_length, self.segments, self.wire_ea,
+        """The number of elastic segments of the wire for step dt (at its shortest length)."""
+        shortest = self.wire_length if self.shortest_length is None else self.shortest_length
+        return wire.elastic_segment_count(shortest, self.segments, self.wire_ea,
                                           self.wire_mass_per_length, dt, self.axial_segments)
 
     def hook_stiffness_ratio(self, length: float, count: int, dt: float) -> float:
@@ -163,12 +170,14 @@ class LiftHandles:
     slings: tuple
     sling_sensors: tuple
     wire_ids: np.ndarray  # wire_bodies as an int64 array, for the compiled kernels
-    slide_dofs: np.ndarray  # (n,) the elastic segments' slide dofs, top first
+    slide_joints: np.ndarray  # (n,) the elastic segments' slide joints, top first
+    slide_dofs: np.ndarray  # (n,) their dofs
     slide_qpos: np.ndarray  # (n,) their qpos addresses
-    slide_diagonal: np.ndarray  # (n,) their diagonal entries in MuJoCo's M
+    slide_inverse_weight: np.ndarray  # (n,) MuJoCo's A0 of their limits (dof_invweight0)
+    segment_sensors: np.ndarray  # (n,) sensordata addresses of their tensions (limit forces)
     top_links: np.ndarray  # body ids of the links above the first slide (they stay at the tip)
     material_lag: np.ndarray  # (N,) per link: 1 - the fraction of the elastic segments above it
-    tension: np.ndarray  # (2 n + 1,) per step: spring tensions, dt B, weight of the top links
+    top_weight: np.ndarray  # (1,) per step: the top links' weight less their vertical loads
 
     @property
     def axial_segments(self) -> int:
@@ -210,9 +219,12 @@ def add_lift(spec: mujoco.MjSpec, parent, p: LiftParameters) -> None:
             link.add_joint(name=f"wire_ball_{i}", type=mujoco.mjtJoint.mjJNT_BALL,
                            armature=0.01, damping=p.wire_joint_damping)
         if i in slides:
-            # the segment's spring and damper are applied by the loads' kernel (tension-only)
-            link.add_joint(name=f"wire_axial_{slides.index(i)}",
-                           type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, -1])
+            # the segment's tension-only spring: the limit at zero stretch (set_wire_compliance)
+            k = slides.index(i)
+            link.add_joint(name=f"wire_axial_{k}", type=mujoco.mjtJoint.mjJNT_SLIDE,
+                           axis=[0, 0, -1], limited=True, range=[-1.0e3, 0.0])
+            spec.add_sensor(name=f"wire_tension_{k}", type=mujoco.mjtSensor.mjSENS_JOINTLIMITFRC,
+                            objtype=mujoco.mjtObj.mjOBJ_JOINT, objname=f"wire_axial_{k}")
         link.add_geom(name=f"wire_geom_{i}", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
                       fromto=[0, 0, 0, 0, 0, -seg], size=[p.wire_diameter / 2, 0, 0],
                       mass=mass, contype=0, conaffinity=0)
@@ -258,10 +270,9 @@ def add_seabed(spec: mujoco.MjSpec, depth: float) -> None:
 
 
 def set_sling_compliance(model: mujoco.MjModel, p: LiftParameters) -> None:
-    """The slings' limit parameters for their stiffness k_s = EA_s / L_s and damping beta k_s,
-    theta-integrated at the model's step (see the module notes): for each sling d = A0 B dt /
-    (1 + A0 B dt), solref = (-d k_s / (B dt), -d / dt), solimp = (d, d, 0.001, 0.5, 2), with
-    A0 = tendon_invweight0 (what MuJoCo's R is made of), B = max(c_s, theta dt k_s)."""
+    """The slings' limits for their stiffness k_s = EA_s / L_s and damping beta k_s,
+    theta-integrated at the model's step (seamujoco.hydro.wire.limit_parameters), B =
+    max(c_s, theta dt k_s) with theta from the hook's mode."""
     dt = model.opt.timestep
     count = len(resolve_slides(model))
     k = p.sling_stiffness
@@ -269,13 +280,17 @@ def set_sling_compliance(model: mujoco.MjModel, p: LiftParameters) -> None:
     implicit = max(p.damping_beta(p.wire_length) * k, theta * dt * k)
     for i in range(SLINGS):
         tendon = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TENDON, f"sling_{i}")
-        inverse_weight = float(model.tendon_invweight0[tendon])
-        # MuJoCo keeps d within [1e-4, 0.9999]: B at least what d = 1e-4 needs
-        b = max(implicit, 1.0001e-4 / (inverse_weight * dt))
-        x = inverse_weight * b * dt
-        d = x / (1.0 + x)
-        model.tendon_solref_lim[tendon] = [-d * k / (b * dt), -d / dt]
-        model.tendon_solimp_lim[tendon] = [d, d, 0.001, 0.5, 2.0]
+        wire.limit_parameters(k, implicit, float(model.tendon_invweight0[tendon]), dt,
+                              model.tendon_solref_lim[tendon], model.tendon_solimp_lim[tendon])
+
+
+def set_wire_compliance(model: mujoco.MjModel, p: LiftParameters, length: float) -> None:
+    """The elastic segments' limits for an unstretched wire ``length``
+    (``LiftParameters.axial_coefficients``, seamujoco.hydro.wire.set_segment_limits)."""
+    joints = np.array(resolve_slides(model), dtype=np.int64)
+    axial = p.axial_coefficients(length, len(joints), model.opt.timestep)
+    wire.set_segment_limits(axial, model.dof_invweight0[model.jnt_dofadr[joints]],
+                            model.opt.timestep, joints, model.jnt_solref, model.jnt_solimp)
 
 
 def resolve_slides(model: mujoco.MjModel) -> list[int]:
@@ -288,8 +303,8 @@ def resolve_slides(model: mujoco.MjModel) -> list[int]:
 
 
 def place_payload(model: mujoco.MjModel, data: mujoco.MjData, p: LiftParameters) -> None:
-    """Set the crane to its initial angles (joints and servo targets), the slings' compliance,
-    stretch every elastic segment by the weight below it (payload, hook and the wire below
+    """Set the crane to its initial angles (joints and servo targets), the slings' and the
+    wire's compliance, stretch every elastic segment by the weight below it (payload, hook and the wire below
     its slide) and put the payload at rest under the hook with the slings stretched by their
     share of its weight (after mj_forward)."""
     for joint, angle in (("slew", p.slew), ("luff", p.luff)):
@@ -299,6 +314,7 @@ def place_payload(model: mujoco.MjModel, data: mujoco.MjData, p: LiftParameters)
     set_sling_compliance(model, p)
     hook = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "hook")
     length = -float(model.body_pos[hook][2]) * p.segments
+    set_wire_compliance(model, p, length)
     slides = resolve_slides(model)
     g = -model.opt.gravity[2]
     stiffness = len(slides) * p.wire_ea / length
@@ -335,14 +351,16 @@ def resolve(model: mujoco.MjModel, p: LiftParameters) -> LiftHandles:
                      for i in range(SLINGS)),
         sling_sensors=tuple(int(model.sensor_adr[mujoco.mj_name2id(
             model, mujoco.mjtObj.mjOBJ_SENSOR, f"sling_tension_{i}")]) for i in range(SLINGS)),
-        wire_ids=wire_ids, slide_dofs=dofs,
+        wire_ids=wire_ids, slide_joints=np.array(slides, dtype=np.int64), slide_dofs=dofs,
         slide_qpos=np.array([model.jnt_qposadr[j] for j in slides], dtype=np.int64),
-        slide_diagonal=np.array([model.M_rowadr[v] + model.M_rownnz[v] - 1 for v in dofs],
-                                dtype=np.int64),
+        slide_inverse_weight=np.array(model.dof_invweight0[dofs], dtype=float),
+        segment_sensors=np.array([model.sensor_adr[mujoco.mj_name2id(
+            model, mujoco.mjtObj.mjOBJ_SENSOR, f"wire_tension_{k}")] for k in range(len(slides))],
+            dtype=np.int64),
         top_links=wire_ids[:list(wire_ids).index(first)],
         material_lag=np.array([1.0 - sum(1 for j in wire.slide_links(p.segments, len(slides))
                                          if j <= i) / len(slides) for i in range(p.segments)]),
-        tension=np.zeros(2 * len(slides) + 1))
+        top_weight=np.zeros(1))
 
 
 def set_wire_length(model: mujoco.MjModel, data: mujoco.MjData, handles: LiftHandles,
@@ -370,35 +388,32 @@ def wire_length(model: mujoco.MjModel, handles: LiftHandles, p: LiftParameters) 
 
 
 def apply_wire_forces(model, data, handles, p, payout_speed: float = 0.0) -> None:
-    """The wire segments' tension-only springs and dampers for a step with ``payout_speed``
-    m/s of payout, after mj_step1 (what LiftLoads does inside its kernel): forces into
-    qfrc_applied, their implicit part into M (re-factorise it before mj_step2)."""
+    """After mj_step1, for a step with ``payout_speed`` m/s of payout (what LiftLoads does
+    inside its kernel): the segments' limits for the current length and the winch's share of
+    their stretch rate (``wire_payout_kernel``)."""
     length = wire_length(model, handles, p)
     coefficients = p.axial_coefficients(length, handles.axial_segments, model.opt.timestep)
-    wire_springs_kernel(coefficients, payout_speed, model.opt.timestep, -model.opt.gravity[2],
-                        handles.slide_qpos, handles.slide_dofs, handles.slide_diagonal,
-                        handles.top_links, model.body_mass, data.xfrc_applied, data.qpos,
-                        data.qvel, data.M, data.qfrc_applied, handles.tension)
+    wire.set_segment_limits(coefficients, handles.slide_inverse_weight, model.opt.timestep,
+                            handles.slide_joints, model.jnt_solref, model.jnt_solimp)
+    wire_payout_kernel(coefficients, payout_speed, -model.opt.gravity[2], handles.slide_qpos,
+                       handles.slide_dofs, handles.top_links, model.body_mass,
+                       data.xfrc_applied, data.qpos, data.qfrc_applied, handles.top_weight)
 
 
 def step(model, data, handles, p, payout_speed: float = 0.0) -> None:
-    """One step of the lift with its wire springs and no other loads (tests, benchmarks)."""
+    """One step of the lift with its wire and no other loads (tests, benchmarks)."""
     mujoco.mj_step1(model, data)
     apply_wire_forces(model, data, handles, p, payout_speed)
-    mujoco.mj_factorM(model, data)
     mujoco.mj_step2(model, data)
 
 
 def wire_tension(data: mujoco.MjData, handles: LiftHandles) -> float:
-    """Tension (N) at the crane tip after a step: the top segment's spring and damper as the
-    step integrated it (its explicit part T_e plus dt B times the slide's acceleration) and
-    the weight, less buoyancy, of the links above its slide (quasi-static: they stay at the
-    tip's distance)."""
-    t, n = handles.tension, handles.axial_segments
-    return float(t[0] + t[n] * data.qacc[handles.slide_dofs[0]] + t[2 * n])
+    """Tension (N) at the crane tip after a step: the top segment's (its limit force, as the
+    step solved it) and the weight, less buoyancy, of the links above its slide
+    (quasi-static: they stay at the tip's distance)."""
+    return float(data.sensordata[handles.segment_sensors[0]] + handles.top_weight[0])
 
 
 def segment_tensions(data: mujoco.MjData, handles: LiftHandles) -> np.ndarray:
     """Tension (N) of each elastic segment after a step, top first."""
-    t, n = handles.tension, handles.axial_segments
-    return t[:n] + t[n:2 * n] * data.qacc[handles.slide_dofs]
+    return data.sensordata[handles.segment_sensors].copy()

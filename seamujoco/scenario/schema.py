@@ -601,18 +601,26 @@ class Scenario(EnvironmentSpec):
         depth = self.sea.water_depth_m
         return self.crane_tip_height() + depth if math.isfinite(depth) else 500.0
 
+    def shortest_wire_length(self) -> float:
+        """The shortest wire (m) the run can reach: the initial length, or the winch's
+        min_length_m if the schedule hauls in (a negative winch speed)."""
+        if any(e.action == "winch" and e.speed_m_s < 0 for e in self.schedule):
+            return min(self.cable.length_m, self.winch.min_length_m)
+        return self.cable.length_m
+
     @model_validator(mode="after")
     def _run_consistent(self) -> Scenario:
         dt = self.solver.timestep_s
         cable = self.cable
         if cable.axial_segments:
-            most = explicit_segment_limit(cable.length_m, cable.ea_N,
-                                          cable.mass_per_length_kg_m, dt)
+            shortest = self.shortest_wire_length()
+            most = explicit_segment_limit(shortest, cable.ea_N, cable.mass_per_length_kg_m, dt)
             if cable.axial_segments > most:
                 c = wave_speed(cable.ea_N, cable.mass_per_length_kg_m)
                 raise ValueError(
                     f"cable.axial_segments: {cable.axial_segments} segments of "
-                    f"{cable.length_m / cable.axial_segments:.3g} m are too short for "
+                    f"{shortest / cable.axial_segments:.3g} m (the shortest wire of the run) "
+                    f"are too short for "
                     f"solver.timestep_s = {dt} s: each must be at least 1.1 c dt = "
                     f"{1.0954 * c * dt:.3g} m long (c = {c:.0f} m/s, the wire's axial wave "
                     f"speed); use at most {most}, 0 (as many as the step allows) or a shorter "

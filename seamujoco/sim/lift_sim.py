@@ -44,9 +44,9 @@ _DEEP_TABLE = 500.0  # m, depth of the current table in deep water
 class LiftLoads:
     """The payload's and the wire's loads on a compiled model holding the lift (fixed base or
     on the vessel). ``apply(t, payout_speed)`` between mj_step1 and mj_step2 writes
-    xfrc_applied, the wire segments' springs into qfrc_applied and adds the payload's added
-    mass and the springs' implicit part into the mass matrix (the caller re-factorises it),
-    all in one compiled call
+    xfrc_applied and the winch's share of the wire segments' dampers into qfrc_applied, and
+    adds the payload's added mass into the mass matrix (the caller re-factorises it), all in
+    one compiled call
     (seamujoco.hydro._lift_kernel.lift_loads_kernel).
 
     From the Environment, realised once: the wave components (the same arrays the wave field
@@ -116,8 +116,10 @@ class LiftLoads:
             self.params, self.waves, self.current, self.wind_mean, self.gust_amp, self.gust,
             self.h.payload, self.h.wire_ids, d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com,
             self.rootid, d.xfrc_applied, d.M, self.am_index, d.qpos, d.qvel, d.qfrc_applied,
-            self.axial, h.slide_qpos, h.slide_dofs, h.slide_diagonal, h.top_links,
-            model.body_mass, h.material_lag, h.tension, self.out)
+            self.axial, h.slide_qpos, h.slide_dofs, h.top_links, model.body_mass,
+            h.material_lag, h.top_weight, self.out)
+        self._limit_arguments = (self.axial, h.slide_inverse_weight, model.opt.timestep,
+                                 h.slide_joints, model.jnt_solref, model.jnt_solimp)
         self.length = lift.wire_length(model, self.h, params)
         self._follow_length()
 
@@ -139,6 +141,7 @@ class LiftLoads:
         p, length = self.p, self.length
         self.params[self._segment] = length / p.segments
         wire.axial_coefficients(length, *self._axial_arguments)
+        wire.set_segment_limits(*self._limit_arguments)
 
     def set_length(self, length: float) -> None:
         """The wire's unstretched length between two steps (seamujoco.model.lift

@@ -42,7 +42,7 @@ def lift_parameters(sc: Scenario) -> lift.LiftParameters:
     return lift.LiftParameters(
         crane_base=tuple(sc.vessel.named_points[w.base_point]), crane_height=w.height_m,
         boom_length=w.boom_length_m, wire_length=c.length_m, segments=c.segments,
-        axial_segments=c.axial_segments,
+        axial_segments=c.axial_segments, shortest_length=sc.shortest_wire_length(),
         wire_diameter=c.diameter_m, wire_mass_per_length=c.mass_per_length_kg_m, wire_ea=c.ea_N,
         wire_damping_ratio=c.damping_ratio, wire_joint_damping=c.joint_damping_N_m_s_rad,
         hook_mass=c.hook_mass_kg, sling_length=s.length_m, sling_ea=s.ea_N,
