@@ -408,12 +408,13 @@ def step(model, data, handles, p, payout_speed: float = 0.0) -> None:
 
 
 def wire_tension(data: mujoco.MjData, handles: LiftHandles) -> float:
-    """Tension (N) at the crane tip after a step: the top segment's (its limit force, as the
-    step solved it) and the weight, less buoyancy, of the links above its slide
-    (quasi-static: they stay at the tip's distance)."""
-    return float(data.sensordata[handles.segment_sensors[0]] + handles.top_weight[0])
+    """Tension (N) at the crane tip after a step: the top segment's and the weight, less
+    buoyancy, of the links above its slide (quasi-static: they stay at the tip's distance)."""
+    return float(data.sensordata[handles.segment_sensors[0]]
+                 - data.qfrc_applied[handles.slide_dofs[0]] + handles.top_weight[0])
 
 
 def segment_tensions(data: mujoco.MjData, handles: LiftHandles) -> np.ndarray:
-    """Tension (N) of each elastic segment after a step, top first."""
-    return data.sensordata[handles.segment_sensors].copy()
+    """Tension (N) of each elastic segment after a step, top first: its limit's force as the
+    step solved it, less the winch's share of its damper (``wire_payout_kernel``)."""
+    return data.sensordata[handles.segment_sensors] - data.qfrc_applied[handles.slide_dofs]
