@@ -203,3 +203,34 @@ def test_named_points_move_rigidly_with_the_hull():
     assert abs(roll) < math.radians(2.0) and abs(yaw) < 1e-6
     # the crane base swings faster than the centre of gravity in roll
     assert np.linalg.norm(out["crane_base"][6:9]) > np.linalg.norm(out["cog"][6:9])
+
+
+def test_a_run_starts_on_the_steady_state_without_a_transient(barge):
+    """quick.toml's sea without current or wind, no DP, the soft mooring: started on the
+    linear steady state (VesselSimulation.start_on_steady_state), the mean surge and sway over
+    the first 60 s are within 2 cm, the mean yaw within 0.1 deg, of their long-run means
+    (60-600 s); started at rest they are off by metres and degrees (issue 14)."""
+    sea = {"spectrum": "jonswap", "hs_m": 1.0, "tp_s": 7.0, "direction_deg": 0.0,
+           "spreading": "cos2", "components": 24}
+    env = Environment.realise({"sea": sea, "seed": 7})
+    spring = _soft_mooring(barge)
+    offsets = {}
+    for start in ("rest", "steady"):
+        sim = VesselSimulation(barge, env, 0.01)
+        if start == "steady":
+            sim.start_on_steady_state(spring)
+        rec = []
+
+        def record(s, rec=rec):
+            m = s.motions()
+            rec.append(m)
+            s.external[:] = -(spring @ np.array([m[0], m[1], 0, 0, 0, m[5]]))
+
+        sim.run(600.0, record)
+        rec = np.array(rec)
+        t = np.arange(1, len(rec) + 1) * 0.01
+        offsets[start] = rec[t <= 60.0].mean(axis=0) - rec[t > 60.0].mean(axis=0)
+    steady, rest = offsets["steady"], offsets["rest"]
+    assert abs(steady[0]) < 0.02 and abs(steady[1]) < 0.02
+    assert abs(math.degrees(steady[5])) < 0.1
+    assert abs(rest[0]) > 1.0 and abs(math.degrees(rest[5])) > 1.0

@@ -199,13 +199,17 @@ class HullLoads:
 
     def steady_load(self, t: float, position: np.ndarray, rotation: np.ndarray) -> np.ndarray:
         """The steady environmental load (6,) on the hull at rest, seakeeping axes: these
-        loads with the waves and the wind's gusts set aside (mean wind and current; at the
-        calm-water equilibrium the hydrostatic terms add nothing horizontally)."""
+        loads with the waves, the wind's gusts and the radiation memory set aside (mean wind
+        and current; the hydrostatic terms add nothing horizontally). The model's state (its
+        radiation states) is left as it was."""
         amplitude, gust = self.waves[0].copy(), self.gust[0].copy()
+        states = self.radiation_state.copy()
         self.waves[0] = 0.0
         self.gust[0] = 0.0
+        self.radiation_state[:] = 0.0
         try:
             return self.generalised_force(t, position, rotation, np.zeros(6)).copy()
         finally:
             self.waves[0] = amplitude
             self.gust[0] = gust
+            self.radiation_state[:] = states

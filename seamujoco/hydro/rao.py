@@ -117,3 +117,41 @@ def low_frequency_model(vessel, current_speed: float = 0.0, rho: float = 1025.0)
                        b6[1, 1] + rho * cur.cy * lateral * reference_speed,
                        b6[5, 5] + rho * cur.cy * g.draft * reference_speed * g.length**3 / 12.0])
     return mass, damping
+
+
+def steady_state(vessel, waves, heading: float, position, roll_damping_linear: float,
+                 radiation, extra_stiffness: np.ndarray | None = None):
+    """The vessel's linear steady-state response at t = 0 to wave components (a sea the
+    time domain then continues without a start-up transient): motions x0 (6,), velocities v0
+    (6,) about O in the vessel's axes at ``heading`` (rad) and ``position`` (2,) world m, and
+    the radiation model's states (n,).
+
+    Each component zeta_i = a_i sin(w_i t - k_i . x - eps_i) excites F_i(t) = Im(X_i E_i
+    e^{i w_i t}), E_i = a_i e^{-i (k_i . x_O + eps_i)}, X_i = X(w_i, beta_i - heading), as
+    the hull's time-domain loads do (seamujoco.hydro.hull_loads). The response is that of the
+    time-domain model itself, its radiation memory the state-space fit (dx_r/dt = A_r x_r +
+    B_r nu, mu = C_r x_r; seamujoco.hydro.radiation) rather than the database it was fitted
+    to, so that the start holds exactly what the run then computes:
+
+        [-w^2 (M_rb + A_inf) + i w K_r(i w) + i w B_visc + C] xi_i = X_i E_i,
+        K_r(s) = C_r (s I - A_r)^-1 B_r,
+        x0 = sum_i Im(xi_i),   v0 = sum_i w_i Re(xi_i),
+        x_r0 = sum_i Im((i w_i I - A_r)^-1 B_r i w_i xi_i)."""
+    w = np.asarray(waves.omega, float)
+    n = radiation.states
+    c = vessel.hydrostatics.stiffness + (0.0 if extra_stiffness is None else extra_stiffness)
+    mass = rigid_body_mass(vessel) + vessel.database.added_mass_inf
+    visc = viscous_damping(vessel, roll_damping_linear)
+    resolvent = [np.linalg.solve(1j * wk * np.eye(n) - radiation.a, radiation.b) for wk in w]
+    h = np.array([np.linalg.inv(-wk**2 * mass + 1j * wk * (radiation.c @ r) + 1j * wk * visc + c)
+                  for wk, r in zip(w, resolvent, strict=True)])
+    x = vessel.database.excitation_coefficients(w, np.asarray(waves.direction) - heading)
+    kx = waves.wavenumber * np.cos(waves.direction)
+    ky = waves.wavenumber * np.sin(waves.direction)
+    phasor = waves.amplitude * np.exp(-1j * (kx * position[0] + ky * position[1]
+                                             + waves.phase))
+    xi = np.einsum("kij,kj->ki", h, x) * phasor[:, None]  # (K, 6)
+    x0 = xi.imag.sum(axis=0)
+    v0 = (w[:, None] * xi.real).sum(axis=0)
+    states = sum((r @ (1j * wk * xk)).imag for wk, r, xk in zip(w, resolvent, xi, strict=True))
+    return x0, v0, np.asarray(states, float)

@@ -343,6 +343,10 @@ class VesselSpec(_Spec):
     initial_position_m: Annotated[list[Range(-1.0e6, 1.0e6)],
                                   Field(min_length=2, max_length=2)] = [0.0, 0.0]
     initial_heading_rad: Degrees = Field(0.0, alias="initial_heading_deg")
+    start: Literal["steady", "rest"] = "steady"
+    """The vessel at t = 0: on its linear steady-state response to the sea's wave components
+    (motions, velocities and radiation states from the frequency domain: no start-up
+    transient), or at rest at its initial position and heading."""
 
     @model_validator(mode="after")
     def _shape(self) -> VesselSpec:

@@ -365,6 +365,8 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
     params = lift_parameters(sc)
     sim = VesselSimulation(vessel, env, dt, sc.solver.integrator, lift_params=params,
                            lift_coefficients=payload_coefficients(sc))
+    if sc.vessel.start == "steady":
+        sim.start_on_steady_state()
     tp = sc.sea.tp_s or sc.sea.wave_period_s or 10.0
     dp = DPSimulation(sim, sc.dp, peak_period=tp, seed=sc.seed)
     driver = LiftOperator(sc, sim)

@@ -3,12 +3,15 @@ mj_step2, no Python callbacks."""
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
 from seamujoco.conventions import pose_world_to_ned
 from seamujoco.environment import Environment
 from seamujoco.errors import InputError
+from seamujoco.hydro import rao
 from seamujoco.hydro._hull_kernel import vessel_step_kernel
 from seamujoco.hydro.hull_loads import SLOW_TIME_CONSTANT, HullLoads, rotation_to_roll_pitch_yaw
 from seamujoco.model import lift
@@ -114,18 +117,49 @@ class VesselSimulation:
         mo = self.motions()
         return pose_world_to_ned(mo[0], mo[1], mo[5])
 
-    def set_displacement(self, dz: float = 0.0, roll: float = 0.0, pitch: float = 0.0) -> None:
-        """Start from an offset in heave (m), roll and pitch (rad), at rest."""
+    def set_displacement(self, dz: float = 0.0, roll: float = 0.0, pitch: float = 0.0,
+                         yaw: float = 0.0) -> None:
+        """Start from an offset in heave (m), roll, pitch and yaw (rad), at rest."""
         d, h = self.data, self.handles
         d.qpos[h.qpos + 2] += dz
         q = np.zeros(4)
-        mujoco.mju_euler2Quat(q, np.array([roll, pitch, 0.0]), "xyz")
+        mujoco.mju_euler2Quat(q, np.array([roll, pitch, yaw]), "xyz")
         base = d.qpos[h.qpos + 3:h.qpos + 7].copy()
         out = np.zeros(4)
         mujoco.mju_mulQuat(out, base, q)
         d.qpos[h.qpos + 3:h.qpos + 7] = out
         d.qvel[:] = 0.0
         mujoco.mj_forward(self.model, d)
+
+    def start_on_steady_state(self, extra_stiffness: np.ndarray | None = None) -> None:
+        """Put the vessel on its linear steady-state response to the sea's components at
+        t = 0 (seamujoco.hydro.rao.steady_state: motions, velocities and radiation states of
+        the frequency-domain solution from the same database), so that a run starts without
+        the transient of a vessel at rest in a developed sea. The lift moves with the vessel:
+        the crane and wire rigidly (its tree), the payload re-placed under the hook with the
+        hook's velocity. extra_stiffness (6, 6): springs the run adds (a soft mooring)."""
+        m, d, h = self.model, self.data, self.handles
+        spec = self.vessel.spec
+        heading = spec.initial_heading_rad
+        x0, v0, states = rao.steady_state(self.vessel, self.env.waves, heading,
+                                          spec.initial_position_m,
+                                          self.loads.roll_damping_linear, self.loads.radiation,
+                                          extra_stiffness)
+        c, s = math.cos(heading), math.sin(heading)
+        d.qpos[h.qpos:h.qpos + 2] += [c * x0[0] - s * x0[1], s * x0[0] + c * x0[1]]
+        self.set_displacement(dz=x0[2], roll=x0[3], pitch=x0[4], yaw=x0[5])
+        # the free joint: linear velocity in world axes, angular in the body's
+        d.qvel[h.dof:h.dof + 3] = [c * v0[0] - s * v0[1], s * v0[0] + c * v0[1], v0[2]]
+        d.qvel[h.dof + 3:h.dof + 6] = v0[3:]
+        self.loads.radiation_state[:] = states
+        if self.lift is not None:
+            lift.place_payload(m, d, self.lift.p)
+            velocity = np.zeros(6)
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, self.lift.h.hook, velocity,
+                                     0)
+            dof = self.lift.h.payload_dof
+            d.qvel[dof:dof + 3] = velocity[3:]
+        mujoco.mj_forward(m, d)
 
     def point_motions(self) -> dict[str, np.ndarray]:
         """World motions of the centre of gravity and each named point, after a step: for each
