@@ -2,8 +2,8 @@
 lumped-mass line code, the peer of issue 17), from the same initial state.
 
 The same data in both: the wire (length, EA, mass per metre, diameter, normal and
-tangential drag, no added mass: seamujoco's wire has none), a 200 kg hook (a point with no
-volume: seamujoco's hook has no buoyancy), four slings of EA_s from the hook to the box's
+tangential drag, no added mass: seamujoco's wire has none), a 200 kg hook (a point with its
+volume and drag area, no added mass), four slings of EA_s from the hook to the box's
 top corners (MoorDyn: one segment each, 0.1 kg/m), the 5 t box (a free MoorDyn body with
 its volume, drag area and added-mass coefficient when submerged), the same stiffness-
 proportional damping beta k in every rope (MoorDyn's BA = beta EA), and the same state at
@@ -45,7 +45,8 @@ def initial_state(p: lift.LiftParameters, submerged: bool, strain_fraction: floa
     rho = RHO_WATER if submerged else 0.0
     payload_weight = (p.payload_mass - rho * float(np.prod(p.payload_size))) * G
     wire_weight = (p.wire_mass_per_length - rho * math.pi * p.wire_diameter**2 / 4) * G
-    mean_tension = payload_weight + p.hook_mass * G + 0.5 * wire_weight * p.wire_length
+    hook_weight = (p.hook_mass - rho * p.hook_displacement) * G
+    mean_tension = payload_weight + hook_weight + 0.5 * wire_weight * p.wire_length
     strain = strain_fraction * mean_tension / p.wire_ea - wire_slack / p.wire_length
     sling_strain = strain_fraction * payload_weight * p.sling_length / (
         lift.SLINGS * p.sling_drop * p.sling_ea)
@@ -121,7 +122,7 @@ ID Attachment X0 Y0 Z0 r0 p0 y0 Mass CG* I* Volume CdA* Ca*
 ID Attachment X Y Z Mass Volume CdA Ca
 (#) (word/ID) (m) (m) (m) (kg) (m^3) (m^2) (-)
 1 Fixed {top[0]} {top[1]} {top[2]} 0 0 0 0
-2 Free {hook[0]} {hook[1]} {hook[2]} {p.hook_mass} 0 0 0
+2 Free {hook[0]} {hook[1]} {hook[2]} {p.hook_mass} {p.hook_displacement} {p.hook_drag} 0
 {corners}
 ---------------------- LINES ----------------------------------------
 ID LineType AttachA AttachB UnstrLen NumSegs LineOutputs

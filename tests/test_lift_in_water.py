@@ -24,14 +24,16 @@ def base_for(centre_z):
 
 
 def wire_buoyancy(sim):
-    """rho g A of the wire's links whose centres are below the water."""
+    """rho g A times the wet length of the (vertical) wire, and the hook's rho g V_h if it is
+    under water."""
     d, h = sim.data, sim.h
-    seg = lift.wire_length(sim.model, h, P) / P.segments
-    wet = sum(1 for b in h.wire_bodies if d.xipos[b][2] < 0.0)
-    return RHO * G * math.pi * P.wire_diameter**2 / 4 * seg * wet
+    tip, hook = d.site_xpos[h.tip_site][2], d.xpos[h.hook][2]
+    wet = min(max(-hook, 0.0), tip - hook)
+    return RHO * G * (math.pi * P.wire_diameter**2 / 4 * wet
+                      + (P.hook_displacement if hook < 0.0 else 0.0))
 
 
-@pytest.mark.parametrize("centre_z", [-5.0, 0.0, 0.3, -0.2])
+@pytest.mark.parametrize("centre_z", [-5.0, 0.0, 0.3, -0.2, -9.0])
 def test_static_tension_is_weight_minus_buoyancy(centre_z):
     sim = LiftSimulation(Environment.realise({}), P, base=base_for(centre_z))
     sim.run(20.0)
@@ -42,6 +44,28 @@ def test_static_tension_is_weight_minus_buoyancy(centre_z):
     depth_of_bottom = -(sim.data.xpos[sim.h.payload][2] - 0.5)
     assert sim.last["submerged_volume_m3"] == pytest.approx(np.clip(depth_of_bottom, 0, 1),
                                                             abs=1e-9)
+
+
+@pytest.mark.parametrize("centre_z", [-8.1, -9.0, -12.7])
+def test_the_wire_is_buoyant_over_its_wet_length(centre_z):
+    """The surface across a link: the links' vertical loads at rest sum to rho g A times the
+    wire's wet (unstretched) length (issue 15: not per whole link on its centre), to 1e-6; the
+    hook, under water, carries rho g V_h (V_h = its mass of steel / 7850 kg/m^3: 256 N for
+    200 kg)."""
+    sim = LiftSimulation(Environment.realise({}), P, base=base_for(centre_z))
+    sim.run(10.0)
+    d, h = sim.data, sim.h
+    tip, hook = d.site_xpos[h.tip_site][2], d.xpos[h.hook][2]
+    wet = min(max(-hook, 0.0), tip - hook)
+    assert 0.0 < wet < tip - hook
+    # a wet segment's stretch is a gap between links, not more rope
+    for joint, adr in zip(h.slide_joints, h.slide_qpos, strict=True):
+        if d.xpos[sim.model.jnt_bodyid[joint]][2] < 0.0:
+            wet -= d.qpos[adr]
+    links = sum(d.xfrc_applied[b][2] for b in h.wire_bodies)
+    assert links == pytest.approx(RHO * G * math.pi * P.wire_diameter**2 / 4 * wet, rel=1e-6)
+    assert d.xfrc_applied[h.hook][2] == pytest.approx(RHO * G * P.hook_mass / 7850.0,
+                                                      rel=1e-6)
 
 
 def test_buoyancy_follows_the_submerged_depth_while_lowering():
@@ -68,6 +92,11 @@ def test_drag_in_a_steady_current_on_the_submerged_payload():
     assert sim.last["drag_x_N"] == pytest.approx(0.5 * RHO * 1.05 * 1.0 * relative**2, rel=0.02)
     # the wire leans downstream: the payload sits downstream of the crane tip
     assert sim.data.xpos[sim.h.payload][0] > sim.data.site_xpos[sim.h.tip_site][0]
+    # the hook, under water too, carries 1/2 rho C_D A U^2 with its default C_D A (issue 15)
+    mujoco.mj_objectVelocity(sim.model, sim.data, mujoco.mjtObj.mjOBJ_BODY, sim.h.hook, v, 0)
+    relative = 0.5 - v[3]
+    assert sim.data.xfrc_applied[sim.h.hook][0] == pytest.approx(
+        0.5 * RHO * P.hook_drag * relative * abs(relative), rel=0.02)
 
 
 def test_outputs_per_step_carry_units_and_agree_with_the_model():

@@ -140,3 +140,32 @@ def test_slamming_on_entry_and_suction_on_exit_only_in_the_splash_band():
     assert forces(-2.0, 0.05) == pytest.approx((0.0, -0.5 * RHO * 0.5 * 4.0))
     assert forces(2.0, -0.05) == (0.0, 0.0)
     assert forces(-2.0, 0.3) == (0.0, 0.0)
+
+
+@pytest.mark.parametrize("tilt_deg,centre_z,slope", [(0.0, 0.4, 0.0), (0.0, -0.2, 0.0),
+                                                     (20.0, 0.1, 0.1), (45.0, 0.0, 0.0),
+                                                     (30.0, -0.3, -0.15)])
+def test_drag_areas_are_the_wet_part_projected(tilt_deg, centre_z, slope):
+    """The projected area of the submerged part across each body axis (issue 15: not the
+    submerged fraction times the face): against the area of the projection of a fine grid of
+    the box's wet points (1 %); upright with its bottom 0.1 m wet, the whole bottom face in
+    heave and a tenth of each side."""
+    size = np.array([1.0, 1.5, 0.8])
+    c, s = math.cos(math.radians(tilt_deg)), math.sin(math.radians(tilt_deg))
+    rot = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]) @ rot_z(0.3)
+    centre = np.array([0.2, -0.1, centre_z])
+    areas = payload.wetted_projected_areas(centre, rot, size, 0.0, slope, 0.5 * slope)
+    n = 80
+    grid = (np.stack(np.meshgrid(*[(np.arange(n) + 0.5) / n - 0.5] * 3, indexing="ij"), -1)
+            .reshape(-1, 3) * size)
+    world = centre + grid @ rot.T
+    surface = slope * (world[:, 0] - centre[0]) + 0.5 * slope * (world[:, 1] - centre[1])
+    wet = grid[world[:, 2] < surface]
+    for axis in range(3):
+        u, v = (axis + 1) % 3, (axis + 2) % 3
+        cells = np.unique(np.floor((wet[:, [u, v]] / size[[u, v]] + 0.5) * n), axis=0)
+        expected = len(cells) * size[u] * size[v] / n**2
+        assert areas[axis] == pytest.approx(expected, rel=0.01, abs=2 * size[u] * size[v] / n)
+    upright = payload.wetted_projected_areas(np.array([0.0, 0.0, 0.3]), np.eye(3), size, 0.0,
+                                             0.0, 0.0)
+    assert_allclose(upright, [1.5 * 0.1, 1.0 * 0.1, 1.0 * 1.5], rtol=1e-12)

@@ -21,13 +21,20 @@ import numpy as np
 
 from seamujoco._compiled import cached_njit
 from seamujoco.environment._airy_kernels import _sincos, kinematics_kernel
-from seamujoco.hydro.payload import drag_force, splash_forces, submerged_box, wave_inertia_force
+from seamujoco.hydro.payload import (
+    drag_force,
+    splash_forces,
+    submerged_box,
+    wave_inertia_force,
+    wetted_projected_areas,
+)
 
 # parameter vector p
 PARAMS = ("rho", "rho_air", "g", "depth", "wheeler", "size_x", "size_y", "size_z",
           "cd_x", "cd_y", "cd_z", "ca", "cs", "ce", "slam_depth", "wind_cd",
           "wire_d", "wire_cn", "wire_ct", "segment", "wind_cos", "wind_sin",
-          "timestep", "payout_speed", "current_z0", "current_dz", "wind_dz", "payout_rate")
+          "timestep", "payout_speed", "current_z0", "current_dz", "wind_dz", "payout_rate",
+          "hook_volume", "hook_drag_area")
 PARAM_INDEX = {name: i for i, name in enumerate(PARAMS)}
 # diagnostics written each step
 OUTPUTS = ("submerged_volume_m3", "submerged_fraction", "depth_m", "lowest_depth_m",
@@ -77,8 +84,9 @@ def _wind_speed(mean, amp, series, dz, z):
 
 
 @cached_njit(fastmath={"contract"})
-def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, wire, xpos, xmat,
-                      xipos, cvel, subtree_com, rootid, xfrc, mass_matrix, am_index, qpos, qvel,
+def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, hook, wire, xpos,
+                      xmat, xipos, cvel, subtree_com, rootid, xfrc, mass_matrix, am_index, qpos,
+                      qvel,
                       qfrc_applied, axial, slide_qpos, slide_dof, top_links, body_mass,
                       material_lag, top_weight, out):
     """Payload and wire loads into xfrc (nbody, 6), the payload's added mass into
@@ -93,7 +101,8 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     -m (1 - f) du/dt along the wire, down (p[payout_rate] = du/dt): without it a stop of the
     winch would stop all the wire at once instead of sending the stop down it as a wave.
 
-    payload: body id; wire (N,) body ids of the links; the other arrays are MjData's / MjModel's
+    payload, hook: body ids; wire (N,) body ids of the links; the other arrays are MjData's /
+    MjModel's
     (xpos, xipos (nbody, 3), xmat (nbody, 9), cvel (nbody, 6), subtree_com (nbody, 3),
     rootid = body_rootid, qvel (nv,)).
     """
@@ -119,12 +128,15 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     px, py, pz = centroid[0], centroid[1], centroid[2]
 
     # ---- wave kinematics at the wire links and the payload's centre of buoyancy ----------
-    npts = n_wire + 1
+    npts = n_wire + 2
     points = np.empty((npts, 3))
     for i in range(n_wire):
         b = wire[i]
         points[i, 0], points[i, 1], points[i, 2] = xipos[b, 0], xipos[b, 1], xipos[b, 2]
     points[n_wire, 0], points[n_wire, 1], points[n_wire, 2] = px, py, pz
+    points[n_wire + 1, 0] = xpos[hook, 0]
+    points[n_wire + 1, 1] = xpos[hook, 1]
+    points[n_wire + 1, 2] = xpos[hook, 2]
     zeta = np.empty(npts)
     vel = np.empty((3, npts))
     accw = np.empty((3, npts))
@@ -152,7 +164,8 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
         buoy = rho * g * volume
         wave = wave_inertia_force(rho, p[11], volume, accw[:, n_wire].copy())
         slam, exit_force = splash_forces(rho, p[12], p[13], areas[2], u[2] - v[2], lowest, p[14])
-        drag = drag_force(rho, p[8:11], areas, fraction, u - v, rot)
+        wet = wetted_projected_areas(xpos[payload], rot, size, zeta0, sx, sy)
+        drag = drag_force(rho, p[8:11], wet, 1.0, u - v, rot)
     else:
         speed = _wind_speed(wind_mean, gust_amp, series, dzw, cz)
         u[0], u[1], u[2] = speed * wcos, speed * wsin, 0.0
@@ -170,36 +183,79 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     for i in range(3):
         mass_matrix[am_index[i]] += added
 
-    # ---- wire links: buoyancy, Morison drag (normal on d, tangential on pi d), wind ------
-    # per unit length: f_n = 1/2 rho C_n d |u_n| u_n, f_t = 1/2 rho C_t pi d |u_t| u_t
+    # ---- wire links: buoyancy and Morison drag (normal on d, tangential on pi d) on the wet
+    # length, wind on the dry; per unit length f_n = 1/2 rho C_n d |u_n| u_n, f_t = 1/2 rho
+    # C_t pi d |u_t| u_t. A link's wet fraction f: of its length below the local surface
+    # (the elevation at its centre), buoyancy rho g A l f at the wet part's centroid.
     d_w, cn_w, ct_w, seg = p[16], p[17], p[18], p[19]
+    area_w = math.pi * d_w * d_w / 4.0
     for i in range(n_wire):
         b = wire[i]
         x, y, z = points[i, 0], points[i, 1], points[i, 2]
         bvx, bvy, bvz = _point_velocity(cvel, subtree_com, rootid, b, x, y, z)
-        if z < zeta[i]:
-            ucx, ucy = _current(current, z0, dzc, z)
-            ux, uy, uz = vel[0, i] + ucx, vel[1, i] + ucy, vel[2, i]
-            density, cn, ct, lift_z = rho, cn_w, ct_w, rho * g * math.pi * d_w * d_w / 4.0 * seg
+        ex, ey, ez = xmat[b, 2], xmat[b, 5], xmat[b, 8]  # the link's axis in world (up it)
+        top_z, bottom_z = xpos[b, 2], xpos[b, 2] - seg * ez
+        low, high = min(top_z, bottom_z), max(top_z, bottom_z)
+        if high - low > 1e-9 * seg:
+            wet = min(max((zeta[i] - low) / (high - low), 0.0), 1.0)
         else:
-            speed = _wind_speed(wind_mean, gust_amp, series, dzw, z)
-            ux, uy, uz = speed * wcos, speed * wsin, 0.0
-            density, cn, ct, lift_z = rho_air, p[15], 0.0, 0.0
-        rx, ry, rz = ux - bvx, uy - bvy, uz - bvz
-        ex, ey, ez = xmat[b, 2], xmat[b, 5], xmat[b, 8]  # the link's axis in world
-        ut = rx * ex + ry * ey + rz * ez
-        nx, ny, nz = rx - ut * ex, ry - ut * ey, rz - ut * ez
-        un = math.sqrt(nx * nx + ny * ny + nz * nz)
-        qn = 0.5 * density * seg * cn * d_w * un
-        qt = 0.5 * density * seg * ct * math.pi * d_w * abs(ut) * ut
+            wet = 1.0 if z < zeta[i] else 0.0
+        fx = fy = fz = 0.0
+        for medium in range(2):
+            share = wet if medium == 0 else 1.0 - wet
+            if share <= 0.0:
+                continue
+            if medium == 0:
+                ucx, ucy = _current(current, z0, dzc, min(z, zeta[i]))
+                ux, uy, uz = vel[0, i] + ucx, vel[1, i] + ucy, vel[2, i]
+                density, cn, ct = rho, cn_w, ct_w
+            else:
+                speed = _wind_speed(wind_mean, gust_amp, series, dzw, max(z, zeta[i]))
+                ux, uy, uz = speed * wcos, speed * wsin, 0.0
+                density, cn, ct = rho_air, p[15], 0.0
+            rx, ry, rz = ux - bvx, uy - bvy, uz - bvz
+            ut = rx * ex + ry * ey + rz * ez
+            nx, ny, nz = rx - ut * ex, ry - ut * ey, rz - ut * ez
+            un = math.sqrt(nx * nx + ny * ny + nz * nz)
+            qn = 0.5 * density * share * seg * cn * d_w * un
+            qt = 0.5 * density * share * seg * ct * math.pi * d_w * abs(ut) * ut
+            fx += qn * nx + qt * ex
+            fy += qn * ny + qt * ey
+            fz += qn * nz + qt * ez
+        lift_z = rho * g * area_w * seg * wet
         # the material's lag behind the winch (see above), up the link's axis when du/dt > 0
         lag = body_mass[b] * material_lag[i] * p[27]
-        xfrc[b, 0] = qn * nx + qt * ex + lag * ex
-        xfrc[b, 1] = qn * ny + qt * ey + lag * ey
-        xfrc[b, 2] = qn * nz + qt * ez + lift_z + lag * ez
-        xfrc[b, 3] = 0.0
-        xfrc[b, 4] = 0.0
+        xfrc[b, 0] = fx + lag * ex
+        xfrc[b, 1] = fy + lag * ey
+        xfrc[b, 2] = fz + lift_z + lag * ez
+        # buoyancy at the wet part's centroid, from the lower end up: its moment about the
+        # link's centre of mass (the lower end is the bottom for a hanging link)
+        along = -0.5 * seg + 0.5 * seg * wet if bottom_z <= top_z else 0.5 * seg - 0.5 * seg * wet
+        # offset of the wet centroid from the link's centre along the axis
+        ax, ay = along * ex, along * ey
+        xfrc[b, 3] = ay * lift_z
+        xfrc[b, 4] = -ax * lift_z
         xfrc[b, 5] = 0.0
+
+    # ---- the hook: buoyancy rho g V_h below the surface, drag 1/2 rho C_D A |u| u -------
+    hx, hy, hz = points[n_wire + 1, 0], points[n_wire + 1, 1], points[n_wire + 1, 2]
+    hvx, hvy, hvz = _point_velocity(cvel, subtree_com, rootid, hook, hx, hy, hz)
+    if hz < zeta[n_wire + 1]:
+        ucx, ucy = _current(current, z0, dzc, hz)
+        ux, uy, uz = vel[0, n_wire + 1] + ucx, vel[1, n_wire + 1] + ucy, vel[2, n_wire + 1]
+        density, hook_lift = rho, rho * g * p[28]
+    else:
+        speed = _wind_speed(wind_mean, gust_amp, series, dzw, hz)
+        ux, uy, uz = speed * wcos, speed * wsin, 0.0
+        density, hook_lift = rho_air, 0.0
+    rx, ry, rz = ux - hvx, uy - hvy, uz - hvz
+    q = 0.5 * density * p[29] * math.sqrt(rx * rx + ry * ry + rz * rz)
+    xfrc[hook, 0] = q * rx
+    xfrc[hook, 1] = q * ry
+    xfrc[hook, 2] = q * rz + hook_lift
+    xfrc[hook, 3] = 0.0
+    xfrc[hook, 4] = 0.0
+    xfrc[hook, 5] = 0.0
 
     # ---- the winch in the segments' dampers; the top links' weight less their loads ------
     wire_payout_kernel(axial, p[23], g, slide_qpos, slide_dof, top_links, body_mass, xfrc,

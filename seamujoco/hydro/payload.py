@@ -15,8 +15,11 @@ centroid back.
 Loads (DNV-RP-N103 (2017) §3; paper eqs. 1 and 6), with the submerged fraction f = V_sub / V:
 
     buoyancy   F_b = rho g V_sub (upwards, at the centre of buoyancy)
-    drag       F_d,i = 1/2 rho C_d,i A_i f |v_r,i| v_r,i   per body axis i, v_r = u_fluid - v_body,
-               u_fluid = current (depth profile) + wave particle velocity at the centre of buoyancy
+    drag       F_d,i = 1/2 rho C_d,i A_i,wet |v_r,i| v_r,i   per body axis i, v_r = u_fluid -
+               v_body, u_fluid = current (depth profile) + wave particle velocity at the centre
+               of buoyancy, A_i,wet the projected area of the submerged part across axis i
+               (``wetted_projected_areas``: the whole bottom face in heave as soon as it is
+               wet, the wet height's share of a side)
     inertia    F_w = rho V_sub (1 + C_a) du_w/dt   (Froude-Krylov + diffraction, eq. 6 with C_a)
                F_a = -rho C_a V_sub dv_body/dt      (added mass: joins the mass matrix, not a force)
     slamming   F_s = 1/2 rho C_s A_s v_s^2  upwards while the bottom enters the water moving down
@@ -148,6 +151,77 @@ def box_submergence(centre: np.ndarray, rotation: np.ndarray, size: np.ndarray, 
     volume, lowest = submerged_box(np.asarray(centre, float), np.asarray(rotation, float), size,
                                    float(zeta0), float(slope[0]), float(slope[1]), centroid)
     return Submergence(volume, centroid, min(volume / float(np.prod(size)), 1.0), lowest)
+
+
+@cached_njit(inline="always")
+def _hull_area(px, py, count):
+    """Area of the convex hull of the points (px, py)[:count] (Andrew's monotone chain)."""
+    if count < 3:
+        return 0.0
+    order = np.argsort(px[:count] + 1e-9 * py[:count])
+    xs, ys = px[:count][order], py[:count][order]
+    hull_x = np.empty(2 * count)
+    hull_y = np.empty(2 * count)
+    k = 0
+    for sweep in range(2):
+        start = k
+        for j in range(count):
+            i = j if sweep == 0 else count - 1 - j
+            while k >= start + 2 and ((hull_x[k - 1] - hull_x[k - 2]) * (ys[i] - hull_y[k - 2])
+                                      - (hull_y[k - 1] - hull_y[k - 2]) * (xs[i] - hull_x[k - 2])
+                                      ) <= 0.0:
+                k -= 1
+            hull_x[k], hull_y[k] = xs[i], ys[i]
+            k += 1
+        k -= 1  # the last point of a sweep is the first of the next
+    area = 0.0
+    for i in range(k):
+        j = (i + 1) % k
+        area += hull_x[i] * hull_y[j] - hull_x[j] * hull_y[i]
+    return 0.5 * abs(area)
+
+
+@cached_njit()
+def wetted_projected_areas(centre, rotation, size, zeta0, slope_x, slope_y):
+    """Projected areas (3,) m^2 of the part of the box below the local surface plane (the
+    plane of ``submerged_box``) across each body axis: the convex submerged solid's vertices
+    (the wet corners and the crossings of the plane on the 12 edges) projected on the plane
+    normal to the axis, their convex hull's area. Upright with its bottom wet: the whole
+    bottom face across z, the wet height times the width across x and y.
+
+    In body coordinates q the surface is g(q) = g0 + w . q = 0, wet where g < 0, with
+    g0 = c_z - zeta0 and w = R^T (-s_x, -s_y, 1)."""
+    half = 0.5 * size
+    w = rotation.T @ np.array([-slope_x, -slope_y, 1.0])
+    g0 = centre[2] - zeta0
+    corners = np.empty((8, 3))
+    level = np.empty(8)
+    for n in range(8):
+        for axis in range(3):
+            corners[n, axis] = half[axis] if (n >> (2 - axis)) & 1 else -half[axis]
+        level[n] = g0 + w[0] * corners[n, 0] + w[1] * corners[n, 1] + w[2] * corners[n, 2]
+    points = np.empty((20, 3))
+    count = 0
+    for n in range(8):
+        if level[n] < 0.0:
+            points[count] = corners[n]
+            count += 1
+    for n in range(8):  # the 12 edges: corner pairs differing in one coordinate bit
+        for bit in (4, 2, 1):
+            m = n | bit
+            if m == n:
+                continue
+            if (level[n] < 0.0) != (level[m] < 0.0):
+                t = level[n] / (level[n] - level[m])
+                points[count] = corners[n] + t * (corners[m] - corners[n])
+                count += 1
+    out = np.zeros(3)
+    if count == 0:
+        return out
+    for axis in range(3):
+        u, v = (axis + 1) % 3, (axis + 2) % 3
+        out[axis] = _hull_area(points[:, u].copy(), points[:, v].copy(), count)
+    return out
 
 
 @cached_njit()

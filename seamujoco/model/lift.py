@@ -51,6 +51,7 @@ from seamujoco.hydro import wire
 from seamujoco.hydro._lift_kernel import set_wire_length_kernel, wire_payout_kernel
 
 SLINGS = 4
+STEEL_DENSITY = 7850.0  # kg/m^3
 
 
 @dataclass(frozen=True)
@@ -91,6 +92,8 @@ class LiftParameters:
     wire_damping_ratio: float = 0.02
     wire_joint_damping: float = 100.0
     hook_mass: float = 200.0
+    hook_volume: float | None = None
+    hook_drag_area: float | None = None
     sling_length: float = 2.0
     sling_ea: float = 2.0e7
     payload_size: tuple = (1.0, 1.0, 1.0)
@@ -98,6 +101,21 @@ class LiftParameters:
     payload_cog: tuple = (0.0, 0.0, 0.0)
     slew: float = 0.0
     luff: float = 0.0
+
+    @property
+    def hook_displacement(self) -> float:
+        """The hook's volume (m^3): as given, or that of its mass of steel (7850 kg/m^3)."""
+        return self.hook_mass / STEEL_DENSITY if self.hook_volume is None else self.hook_volume
+
+    @property
+    def hook_drag(self) -> float:
+        """The hook's drag area C_D A (m^2): as given, or C_D = 1 on the section of the sphere
+        of its volume (a choice: a hook block is bluff, between a sphere's 0.5 and a plate's
+        1.2)."""
+        if self.hook_drag_area is not None:
+            return self.hook_drag_area
+        radius = (3.0 * self.hook_displacement / (4.0 * math.pi)) ** (1.0 / 3.0)
+        return math.pi * radius**2
 
     @property
     def sling_corner_radius(self) -> float:

@@ -466,6 +466,10 @@ class CableSpec(_Spec):
     drag_normal: Coefficient = 1.2
     drag_tangential: Coefficient = 0.01
     hook_mass_kg: Range(1.0, 1.0e6) = 200.0
+    hook_volume_m3: Range(0.0, 1.0e3) | None = None
+    """The hook's displaced volume; default: its mass of steel (7850 kg/m^3)."""
+    hook_drag_area_m2: Range(0.0, 1.0e3) | None = None
+    """The hook's C_D A; default: C_D = 1 on the section of the sphere of its volume."""
 
     @model_validator(mode="after")
     def _axial_within_links(self):

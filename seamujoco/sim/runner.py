@@ -45,7 +45,8 @@ def lift_parameters(sc: Scenario) -> lift.LiftParameters:
         axial_segments=c.axial_segments, shortest_length=sc.shortest_wire_length(),
         wire_diameter=c.diameter_m, wire_mass_per_length=c.mass_per_length_kg_m, wire_ea=c.ea_N,
         wire_damping_ratio=c.damping_ratio, wire_joint_damping=c.joint_damping_N_m_s_rad,
-        hook_mass=c.hook_mass_kg, sling_length=s.length_m, sling_ea=s.ea_N,
+        hook_mass=c.hook_mass_kg, hook_volume=c.hook_volume_m3,
+        hook_drag_area=c.hook_drag_area_m2, sling_length=s.length_m, sling_ea=s.ea_N,
         payload_size=tuple(p.size_m), payload_mass=p.mass_kg,
         payload_cog=tuple(p.centre_of_gravity_m), slew=w.slew_rad, luff=w.luff_rad)
 
