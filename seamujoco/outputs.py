@@ -259,7 +259,9 @@ def write(out_dir: Path, env, tables, summary_: dict, replay: dict, scenario: di
     np.savez_compressed(tmp, **replay)
     os.replace(tmp, out_dir / "replay.npz")
     if plots and tables.get("payload"):
-        plot_run(out_dir / "plots", tables, summary_.get("title", ""))
+        size = scenario.get("payload", {}).get("size_m")
+        plot_run(out_dir / "plots", tables, summary_.get("title", ""),
+                 payload_height=float(size[2]) if size else None)
         plot_sea(env, out_dir / "plots" / "sea.png", summary_.get("title", ""))
     write_atomic(out_dir / "summary.json", json.dumps(summary_, indent=2) + "\n")
 
@@ -319,54 +321,159 @@ def _pyplot():
     return plt
 
 
-def plot_run(folder: Path, tables, title: str) -> None:
-    """Positions (paper Fig. 6), forces against time (Figs. 7, 8), against depth (Fig. 9)."""
+def _coinciding(series: list[np.ndarray], tolerance: float = 0.005) -> list[list[int]]:
+    """Groups of the series that agree within ``tolerance`` of the largest value (drawn as
+    one curve: the legend says which coincide)."""
+    scale = max(float(np.max(np.abs(x))) for x in series) or 1.0
+    groups: list[list[int]] = []
+    for i, x in enumerate(series):
+        for group in groups:
+            if np.max(np.abs(series[group[0]] - x)) <= tolerance * scale:
+                group.append(i)
+                break
+        else:
+            groups.append([i])
+    return groups
+
+
+def _depth_bins(depth: np.ndarray, values: np.ndarray, width: float):
+    """Centres, means, minima and maxima of ``values`` in bins of ``width`` m of depth."""
+    index = np.floor(depth / width).astype(int)
+    centres, means, lows, highs = [], [], [], []
+    for k in np.unique(index):
+        inside = values[index == k]
+        centres.append((k + 0.5) * width)
+        means.append(inside.mean())
+        lows.append(inside.min())
+        highs.append(inside.max())
+    return (np.array(centres), np.array(means), np.array(lows), np.array(highs))
+
+
+def plot_run(folder: Path, tables, title: str, payload_height: float | None = None) -> None:
+    """The run's plots, each titled with the scenario:
+
+    - positions.png: the vessel's centre of gravity, the crane tip and the payload about
+      their means (motions of a few decimetres stay readable beside a 9 m crane), and the
+      payload's centre above the local surface with the band in which it is wet;
+    - vessel.png: the vessel's six motions;
+    - dp.png: measured, estimated and set north, east and heading, and the thrust commands;
+    - forces_time.png: wire and sling tensions (slings that coincide drawn once and named
+      together), the payload's buoyancy, wave, drag and added-mass forces, and slamming and
+      exit forces on their own scale with their events marked (paper Figs. 7, 8);
+    - forces_depth.png: wave and drag force against depth, mean and envelope per depth bin
+      (paper Fig. 9)."""
     plt = _pyplot()
+    suffix = f" - {title}" if title else ""
     v, c, p = tables["vessel"], tables["crane"], tables["payload"]
-    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True, constrained_layout=True)
-    for ax, axis in zip(axes, "xyz", strict=True):
-        ax.plot(v["time_s"], v[f"cog_{axis}_m"], label="vessel centre of gravity")
-        ax.plot(c["time_s"], c[f"crane_tip_{axis}_m"], label="crane tip")
-        ax.plot(p["time_s"], p[f"payload_{axis}_m"], label="payload")
-        ax.set_ylabel(f"{axis} [m]")
-        ax.grid(alpha=0.3)
-    axes[0].legend(loc="best")
-    axes[0].set_title(f"Positions{' - ' + title if title else ''}")
+
+    fig, axes = plt.subplots(4, 1, figsize=(10, 11), sharex=True, constrained_layout=True)
+    for ax, axis in zip(axes[:3], "xyz", strict=True):
+        for t, x, name in ((v["time_s"], v[f"cog_{axis}_m"], "vessel centre of gravity"),
+                           (c["time_s"], c[f"crane_tip_{axis}_m"], "crane tip"),
+                           (p["time_s"], p[f"payload_{axis}_m"], "payload")):
+            ax.plot(t, x - x.mean(), lw=0.9, label=f"{name} (mean {x.mean():.2f} m)")
+        ax.set_ylabel(f"{axis} about the mean [m]")
+        ax.legend(loc="upper right", fontsize=8)
+    above = -p["payload_depth_m"]
+    axes[3].plot(p["time_s"], above, lw=0.9, color="tab:green", label="payload centre")
+    if payload_height:
+        axes[3].axhspan(-payload_height / 2, payload_height / 2, color="tab:blue", alpha=0.15,
+                        label="partly wet (centre within half the height of the surface)")
+    axes[3].axhline(0.0, color="tab:blue", lw=0.8)
+    axes[3].set_ylabel("above the local surface [m]")
+    axes[3].legend(loc="upper right", fontsize=8)
     axes[-1].set_xlabel("time [s]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    axes[0].set_title(f"Positions{suffix}")
     fig.savefig(folder / "positions.png", dpi=100)
     plt.close(fig)
 
-    wave = np.sqrt(sum(p[f"wave_force_{a}_N"] ** 2 for a in "xyz"))
-    drag = np.sqrt(sum(p[f"drag_force_{a}_N"] ** 2 for a in "xyz"))
-    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True, constrained_layout=True)
-    axes[0].plot(c["time_s"], c["wire_tension_N"] / 1e3, label="wire tension")
-    for i in range(1, 5):
-        axes[0].plot(p["time_s"], p[f"sling_{i}_tension_N"] / 1e3, lw=0.6, label=f"sling {i}")
+    fig, axes = plt.subplots(3, 2, figsize=(12, 8), sharex=True, constrained_layout=True)
+    for ax, (key, label) in zip(axes.T.ravel(), (
+            ("north_m", "surge: north [m]"), ("east_m", "sway: east [m]"),
+            ("cog_z_m", "heave: centre of gravity z [m]"), ("roll_deg", "roll [deg]"),
+            ("pitch_deg", "pitch [deg]"), ("heading_deg", "heading [deg]")), strict=True):
+        ax.plot(v["time_s"], v[key], lw=0.9)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    fig.suptitle(f"Vessel motions{suffix}")
+    fig.savefig(folder / "vessel.png", dpi=100)
+    plt.close(fig)
+
+    dp = tables.get("dp")
+    if dp and len(dp.get("time_s", ())):
+        fig, axes = plt.subplots(3, 2, figsize=(12, 8), sharex=True, constrained_layout=True)
+        for ax, (name, unit) in zip(axes[:, 0], (("north", "m"), ("east", "m"),
+                                                 ("heading", "deg")), strict=True):
+            for kind, style in (("measured", "-"), ("estimated", "--"), ("set", ":")):
+                ax.plot(dp["time_s"], dp[f"{name}_{kind}_{unit}"], style, lw=0.9, label=kind)
+            ax.set_ylabel(f"{name} [{unit}]")
+            ax.legend(loc="upper right", fontsize=8)
+        for ax, (key, label, scale) in zip(axes[:, 1], (
+                ("surge_force_command_N", "surge force command [kN]", 1e3),
+                ("sway_force_command_N", "sway force command [kN]", 1e3),
+                ("yaw_moment_command_N_m", "yaw moment command [kN m]", 1e3)), strict=True):
+            ax.plot(dp["time_s"], dp[key] / scale, lw=0.9, color="tab:red")
+            ax.set_ylabel(label)
+        for ax in axes.ravel():
+            ax.grid(alpha=0.3)
+        for ax in axes[-1]:
+            ax.set_xlabel("time [s]")
+        fig.suptitle(f"Dynamic positioning: pose and commands{suffix}")
+        fig.savefig(folder / "dp.png", dpi=100)
+        plt.close(fig)
+
+    t = p["time_s"]
+    fig, axes = plt.subplots(3, 1, figsize=(10, 10), sharex=True, constrained_layout=True)
+    axes[0].plot(c["time_s"], c["wire_tension_N"] / 1e3, lw=1.0, label="wire tension (tip)")
+    slings = [p[f"sling_{i}_tension_N"] for i in range(1, 5)]
+    for group in _coinciding(slings):
+        names = " and ".join(str(i + 1) for i in group)
+        label = f"slings {names} (coincide)" if len(group) > 1 else f"sling {names}"
+        axes[0].plot(t, slings[group[0]] / 1e3, lw=0.7, label=label)
     axes[0].set_ylabel("tension [kN]")
-    axes[1].plot(p["time_s"], p["buoyancy_N"] / 1e3, label="buoyancy")
-    axes[1].plot(p["time_s"], wave / 1e3, label="|wave force|")
-    axes[1].plot(p["time_s"], p["slamming_force_N"] / 1e3, label="slamming")
-    axes[1].set_ylabel("force [kN]")
-    axes[2].plot(p["time_s"], p["submerged_fraction"], label="submerged fraction")
-    axes[2].set_ylabel("[-]")
+    magnitude = {name: np.sqrt(sum(p[f"{name}_force_{a}_N"] ** 2 for a in "xyz"))
+                 for name in ("wave", "drag", "added_mass")}
+    axes[1].plot(t, p["buoyancy_N"] / 1e3, label="buoyancy")
+    axes[1].plot(t, magnitude["wave"] / 1e3, lw=0.8, label="|wave force|")
+    axes[1].plot(t, magnitude["drag"] / 1e3, lw=0.8, label="|drag force|")
+    axes[1].plot(t, magnitude["added_mass"] / 1e3, lw=0.8, label="|added-mass force|")
+    axes[1].set_ylabel("force on the payload [kN]")
+    axes[2].plot(t, p["slamming_force_N"] / 1e3, color="tab:red", label="slamming")
+    axes[2].plot(t, p["exit_force_N"] / 1e3, color="tab:purple", label="exit")
+    events = t[(p["slamming_force_N"] > 0) & (np.r_[0.0, p["slamming_force_N"][:-1]] <= 0)]
+    for k, when in enumerate(events):
+        for ax in axes:
+            ax.axvline(when, color="tab:red", lw=0.6, alpha=0.5,
+                       label="slamming starts" if k == 0 and ax is axes[2] else None)
+    axes[2].set_ylabel("splash-zone force [kN]")
     axes[2].set_xlabel("time [s]")
     for ax in axes:
         ax.grid(alpha=0.3)
-        ax.legend(loc="best", fontsize=8)
-    axes[0].set_title(f"Crane and payload forces{' - ' + title if title else ''}")
+        ax.legend(loc="upper right", fontsize=8)
+    axes[0].set_title(f"Crane and payload forces{suffix}")
     fig.savefig(folder / "forces_time.png", dpi=100)
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(8, 6), constrained_layout=True)
     wet = p["submerged_fraction"] > 0
-    ax.plot(wave[wet] / 1e3, p["payload_depth_m"][wet], ".", ms=2, label="|wave force|")
-    ax.plot(drag[wet] / 1e3, p["payload_depth_m"][wet], ".", ms=2, label="|drag force|")
+    depth = p["payload_depth_m"][wet]
+    if depth.size:
+        width = max((depth.max() - depth.min()) / 40.0, 0.05)
+        for name, colour in (("wave", "tab:blue"), ("drag", "tab:orange")):
+            centre, mean, low, high = _depth_bins(depth, magnitude[name][wet] / 1e3, width)
+            ax.fill_betweenx(centre, low, high, color=colour, alpha=0.25,
+                             label=f"|{name} force|: envelope per {width:.2g} m")
+            ax.plot(mean, centre, color=colour, label=f"|{name} force|: mean")
     ax.invert_yaxis()
     ax.set_xlabel("force [kN]")
-    ax.set_ylabel("payload centre depth [m]")
-    ax.set_title("Wave and drag force against depth")
+    ax.set_ylabel("payload centre depth below the surface [m]")
+    ax.set_title(f"Wave and drag force against depth{suffix}")
     ax.grid(alpha=0.3)
-    ax.legend()
+    ax.legend(fontsize=8)
     fig.savefig(folder / "forces_depth.png", dpi=100)
     plt.close(fig)
 

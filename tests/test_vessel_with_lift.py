@@ -21,11 +21,14 @@ def test_submerged_payload_relieves_the_hull_as_the_hydrostatics_predict():
     params = lift.LiftParameters()
     sim = VesselSimulation(vessel, Environment.realise({}), 0.005, lift_params=params)
     sim.run(30.0)
-    # the payload hangs 8 m deep: its buoyancy and the wet wire's unload the crane tip
+    # the payload hangs 8 m deep: its buoyancy, the hook's and the wet wire's unload the tip
     relief = (params.payload_mass + params.hook_mass
               + params.wire_mass_per_length * params.wire_length) * G - lift.wire_tension(
         sim.data, sim.lift.h)
-    assert relief == pytest.approx(RHO * G * 1.0, rel=0.01)
+    wet_wire = -sim.data.xpos[sim.lift.h.hook][2]
+    displaced = (1.0 + params.hook_displacement
+                 + math.pi * params.wire_diameter**2 / 4 * wet_wire)
+    assert relief == pytest.approx(RHO * G * displaced, rel=0.01)
     # an upward force at the tip (x 10.5 m, y -4.5 m): heave, roll and pitch from C
     tip = np.array(params.crane_base[:2]) + np.array([params.boom_length, 0.0])
     load = np.array([relief, tip[1] * relief, -tip[0] * relief])

@@ -136,8 +136,11 @@ class VesselSimulation:
         t = 0 (seamujoco.hydro.rao.steady_state: motions, velocities and radiation states of
         the frequency-domain solution from the same database), so that a run starts without
         the transient of a vessel at rest in a developed sea. The lift moves with the vessel:
-        the crane and wire rigidly (its tree), the payload re-placed under the hook with the
-        hook's velocity. extra_stiffness (6, 6): springs the run adds (a soft mooring)."""
+        the crane rigidly; the wire, hanging, translates with the crane tip without turning
+        with the hull (its top ball joint takes the hull's angular velocity back: a pendulum
+        does not follow motions far above its own frequency); the payload, re-placed under
+        the hook, with the hook's velocity. extra_stiffness (6, 6): springs the run adds (a
+        soft mooring)."""
         m, d, h = self.model, self.data, self.handles
         spec = self.vessel.spec
         heading = spec.initial_heading_rad
@@ -153,7 +156,20 @@ class VesselSimulation:
         d.qvel[h.dof + 3:h.dof + 6] = v0[3:]
         self.loads.radiation_state[:] = states
         if self.lift is not None:
+            # the wire hangs plumb from the displaced crane tip: its top ball joint turns it
+            # back by the boom's orientation
+            swing = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "wire_swing")
+            top = int(m.jnt_bodyid[swing])
+            boom = int(m.body_parentid[top])
+            plumb = np.zeros(4)
+            mujoco.mju_negQuat(plumb, d.xquat[boom])
+            q = m.jnt_qposadr[swing]
+            d.qpos[q:q + 4] = plumb
             lift.place_payload(m, d, self.lift.p)
+            hull_rate = d.xmat[h.body].reshape(3, 3) @ v0[3:]  # world axes
+            adr = m.jnt_dofadr[swing]
+            d.qvel[adr:adr + 3] = -d.xmat[top].reshape(3, 3).T @ hull_rate
+            mujoco.mj_forward(m, d)
             velocity = np.zeros(6)
             mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, self.lift.h.hook, velocity,
                                      0)
