@@ -35,6 +35,15 @@ def quick_run(tmp_path_factory):
     return out
 
 
+def test_coinciding_slings_are_drawn_once_and_named_together():
+    """The forces plot draws slings whose tensions agree within 0.5 % once (issue 16)."""
+    from seamujoco.outputs import _coinciding
+
+    a = np.array([1.0, 2.0, 3.0])
+    assert _coinciding([a, a * 1.001, a * 1.2, a * 1.2]) == [[0, 1], [2, 3]]
+    assert _coinciding([a, a * 1.1]) == [[0], [1]]
+
+
 def test_outputs_are_written_with_units_and_time_first(quick_run):
     for name in ("vessel", "crane", "payload", "dp"):
         header = (quick_run / f"{name}.csv").read_text().splitlines()[0].split(",")
@@ -42,7 +51,7 @@ def test_outputs_are_written_with_units_and_time_first(quick_run):
         assert all(any(h.endswith(u) for u in ("_m", "_N", "_deg", "_m_s", "_s", "_N_m",
                                                "fraction")) or h.startswith("payload_q")
                    for h in header), header
-    for plot in ("positions", "forces_time", "forces_depth", "sea"):
+    for plot in ("positions", "vessel", "dp", "forces_time", "forces_depth", "sea"):
         assert (quick_run / "plots" / f"{plot}.png").stat().st_size > 10_000
     summary = json.loads((quick_run / "summary.json").read_text())
     assert summary["status"] == "completed"

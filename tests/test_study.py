@@ -45,7 +45,7 @@ def test_quick_study_end_to_end_with_two_workers(tmp_path):
         assert daf[1.5] > daf[0.5] > 1.0
     allowable = _csv(tmp_path / "allowable.csv")
     assert sorted(allowable["seatp_s"]) == [7.0, 9.0]
-    for plot in ("heatmap.png", "operability.png"):
+    for plot in ("heatmap.png", "operability.png", "daf.png"):
         assert (tmp_path / plot).stat().st_size > 10_000
     again = run_study(QUICK, tmp_path, workers=2)  # nothing left to do
     assert again["ran"] == 0 and again["skipped"] == 8
@@ -292,3 +292,14 @@ def test_a_study_that_is_a_folder_is_one_line_exit_2(tmp_path, capsys):
 
     assert main(["study", str(tmp_path), "--out", str(tmp_path / "out")]) == 2
     assert "is a folder" in capsys.readouterr().err
+
+
+def test_wave_headings_are_given_relative_to_the_bow():
+    """The operability plot's headings as WAMIT and OrcaFlex give them (issue 16): the waves'
+    direction of travel from the bow, 0 following, 90 beam (from starboard), 180 head seas."""
+    from seamujoco.study.runner import _sea_name, relative_heading_deg
+
+    assert relative_heading_deg(0.0, 0.0) == 0.0 and _sea_name(0.0) == "following seas"
+    assert relative_heading_deg(180.0, 0.0) == 180.0 and _sea_name(180.0) == "head seas"
+    assert relative_heading_deg(30.0, 120.0) == 270.0 and _sea_name(270.0) == "beam seas"
+    assert _sea_name(relative_heading_deg(225.0, 90.0)) == "bow quartering"

@@ -320,31 +320,38 @@ def resolve_slides(model: mujoco.MjModel) -> list[int]:
     return joints
 
 
-def place_payload(model: mujoco.MjModel, data: mujoco.MjData, p: LiftParameters) -> None:
+def place_payload(model: mujoco.MjModel, data: mujoco.MjData, p: LiftParameters,
+                  vertical_loads: np.ndarray | None = None) -> None:
     """Set the crane to its initial angles (joints and servo targets), the slings' and the
-    wire's compliance, stretch every elastic segment by the weight below it (payload, hook and the wire below
-    its slide) and put the payload at rest under the hook with the slings stretched by their
-    share of its weight (after mj_forward)."""
+    wire's compliance, stretch every elastic segment by the weight below it (payload, hook and
+    the links below its slide) and put the payload at rest under the hook with the slings
+    stretched by their share of its weight (after mj_forward). vertical_loads (nbody,): the
+    loads' upward forces on each body (buoyancy: ``LiftLoads.settle``), taken off the weights;
+    default none (in air)."""
     for joint, angle in (("slew", p.slew), ("luff", p.luff)):
         jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, joint)
         data.qpos[model.jnt_qposadr[jid]] = angle
         data.ctrl[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{joint}_servo")] = angle
     set_sling_compliance(model, p)
     hook = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "hook")
+    payload = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "payload")
     length = -float(model.body_pos[hook][2]) * p.segments
     set_wire_compliance(model, p, length)
     slides = resolve_slides(model)
     g = -model.opt.gravity[2]
+    up = np.zeros(model.nbody) if vertical_loads is None else vertical_loads
+    hanging = p.payload_mass * g - up[payload]  # what the slings carry, vertically
+    links = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"wire_{i}")
+             for i in range(p.segments)]
     stiffness = len(slides) * p.wire_ea / length
     for j, link in zip(slides, wire.slide_links(p.segments, len(slides)), strict=True):
-        below = p.payload_mass + p.hook_mass + p.wire_mass_per_length * length * (
-            1.0 - link / p.segments)
-        data.qpos[model.jnt_qposadr[j]] = below * g / stiffness
+        below = hanging + model.body_mass[hook] * g - up[hook] + sum(
+            model.body_mass[b] * g - up[b] for b in links[link:])
+        data.qpos[model.jnt_qposadr[j]] = below / stiffness
     mujoco.mj_forward(model, data)
-    payload = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "payload")
     c = p.payload_size[2]
     q = model.jnt_qposadr[model.body_jntadr[payload]]
-    taut = p.sling_length + p.payload_mass * g * p.sling_length / (SLINGS * p.sling_drop
+    taut = p.sling_length + max(hanging, 0.0) * p.sling_length / (SLINGS * p.sling_drop
                                                                    * p.sling_stiffness)
     drop = math.sqrt(taut**2 - p.sling_corner_radius**2)
     data.qpos[q:q + 3] = data.xpos[hook] - np.array([0, 0, drop + c / 2])

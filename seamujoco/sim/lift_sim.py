@@ -124,6 +124,23 @@ class LiftLoads:
         self.length = lift.wire_length(model, self.h, params)
         self._follow_length()
 
+    def settle(self, iterations: int = 3) -> None:
+        """Re-hang the lift on the loads at the start (a payload starting in the water: its
+        buoyancy, the hook's and the wet wire's taken off the static stretches,
+        seamujoco.model.lift.place_payload), a few times as the submergence follows the
+        placement, so that a run does not start with a bounce; the payload keeps its
+        velocity."""
+        m, d = self.model, self.data
+        dof = self.h.payload_dof
+        velocity = d.qvel[dof:dof + 6].copy()
+        for _ in range(iterations):
+            mujoco.mj_forward(m, d)
+            self.apply(d.time)
+            lift.place_payload(m, d, self.p, d.xfrc_applied[:, 2].copy())
+        d.qvel[dof:dof + 6] = velocity
+        d.xfrc_applied[:] = 0.0
+        mujoco.mj_forward(m, d)
+
     def set_flow(self, current, wind) -> None:
         """From now on a uniform current and wind (world x, y components, m/s) in place of
         the environment's profiles: for a model that receives the flow at one point over
@@ -229,6 +246,7 @@ class LiftSimulation:
         self.data = mujoco.MjData(self.model)
         lift.place_payload(self.model, self.data, self.p)
         self.loads = LiftLoads(self.model, self.data, env, self.p, coefficients)
+        self.loads.settle()
         self.h = self.loads.h
         self.payout_speed = 0.0
 

@@ -58,6 +58,7 @@ class VesselSimulation:
             self._balance_masses(lift_params)
             lift.place_payload(self.model, self.data, lift_params)
             self.lift = LiftLoads(self.model, self.data, env, lift_params, lift_coefficients)
+            self.lift.settle()
         self.added_mass = AddedMassInjector(self.model, self.handles.body,
                                             vessel.database.added_mass_inf)
         self.loads = HullLoads(vessel, env, dt)
@@ -165,7 +166,7 @@ class VesselSimulation:
             mujoco.mju_negQuat(plumb, d.xquat[boom])
             q = m.jnt_qposadr[swing]
             d.qpos[q:q + 4] = plumb
-            lift.place_payload(m, d, self.lift.p)
+            self.lift.settle()
             hull_rate = d.xmat[h.body].reshape(3, 3) @ v0[3:]  # world axes
             adr = m.jnt_dofadr[swing]
             d.qvel[adr:adr + 3] = -d.xmat[top].reshape(3, 3).T @ hull_rate

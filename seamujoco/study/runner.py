@@ -286,6 +286,7 @@ def group_extremes(spec: StudySpec, cases: list[Case], rows: list[dict]) -> list
                 g["mpm_max_contact_force_N"] = stats.most_probable_maximum(
                     [m["max_contact_force_N"] for m in landed])
             static = ok[0]["static_sling_tension_N"]
+            g["static_sling_tension_N"] = static
             passes = g["mpm_min_sling_tension_N"] >= crit.slack_fraction * static
             if crit.safe_working_load_N is not None:
                 passes &= g["mpm_max_wire_tension_N"] <= crit.safe_working_load_N
@@ -331,52 +332,168 @@ def write_outputs(spec: StudySpec, cases: list[Case], rows: list[dict], out: Pat
     if allowable:
         write_csv(out / "allowable.csv", _columns(allowable))
     if spec.output.plots and groups:
-        plot_study(spec, groups, allowable, axes, out)
+        heading = math.degrees(cases[0].scenario.vessel.initial_heading_rad) if cases else 0.0
+        plot_study(spec, groups, allowable, axes, out, heading)
 
 
-def plot_study(spec: StudySpec, groups, allowable, axes, out: Path) -> None:
+# heat-map metrics: label, unit, scale from SI
+_METRICS = {"dynamic_amplification_factor": ("dynamic amplification factor", "-", 1.0),
+            "max_wire_tension_N": ("maximum wire tension", "kN", 1e-3),
+            "min_sling_tension_N": ("minimum sling tension", "kN", 1e-3),
+            "max_slamming_force_N": ("maximum slamming force", "kN", 1e-3)}
+
+
+def _criterion(spec: StudySpec, metric: str, groups: list[dict]) -> float | None:
+    """The criterion's limit of a heat-map metric (SI), where the study has one."""
+    crit = spec.criteria
+    if metric == "dynamic_amplification_factor":
+        return crit.max_daf
+    if metric == "max_wire_tension_N":
+        return crit.safe_working_load_N
+    if metric == "max_slamming_force_N":
+        return crit.max_slamming_N
+    if metric == "min_sling_tension_N":
+        statics = [g["static_sling_tension_N"] for g in groups if "static_sling_tension_N" in g]
+        return crit.slack_fraction * statics[0] if statics else None
+    return None
+
+
+def relative_heading_deg(direction_deg: float, vessel_heading_deg: float) -> float:
+    """The wave heading relative to the vessel as engineers give it (the waves' direction of
+    travel measured from the bow, anticlockwise, as in WAMIT and OrcaFlex), deg in
+    [0, 360): 0 following seas, 90 beam seas from starboard, 180 head seas; from the waves'
+    direction of travel and the vessel's heading, both anticlockwise from +x:
+    beta = direction - heading."""
+    return (direction_deg - vessel_heading_deg) % 360.0
+
+
+def _sea_name(beta: float) -> str:
+    b = min(beta, 360.0 - beta)  # symmetric about the centreline
+    if b >= 157.5:
+        return "head seas"
+    if b > 112.5:
+        return "bow quartering"
+    if b >= 67.5:
+        return "beam seas"
+    if b > 22.5:
+        return "stern quartering"
+    return "following seas"
+
+
+def plot_study(spec: StudySpec, groups, allowable, axes, out: Path,
+               vessel_heading_deg: float = 0.0) -> None:
+    """heatmap.png: the most probable value of the chosen metric per (Hs, Tp), the worst over
+    the other axes, with units, readable cell labels and the colour scale centred on the
+    criterion's limit where there is one; operability.png: the allowable Hs against Tp per
+    wave heading relative to the vessel, saying where the limit is the grid's (every case
+    passed up to its largest Hs); daf.png: the simulated DAF beside DNV's Simplified
+    Method's."""
+    from matplotlib.colors import TwoSlopeNorm
+
     from seamujoco.outputs import _pyplot
 
     plt = _pyplot()
-    metric = "mpm_" + spec.output.heatmap_metric
+    name = spec.output.heatmap_metric
+    label, unit, scale = _METRICS[name]
+    metric = "mpm_" + name
+    hs_grid = sorted({g["sea.hs_m"] for g in groups if "sea.hs_m" in g})
     if "sea.hs_m" in axes and "sea.tp_s" in axes and groups and metric in groups[0]:
-        hs = sorted({g["sea.hs_m"] for g in groups})
+        hs = hs_grid
         tp = sorted({g["sea.tp_s"] for g in groups})
         grid = np.full((len(hs), len(tp)), np.nan)
         ok = np.ones_like(grid)
+        worst = np.nanmin if name == "min_sling_tension_N" else np.nanmax
         for g in groups:
             if metric in g:
                 i, j = hs.index(g["sea.hs_m"]), tp.index(g["sea.tp_s"])
-                grid[i, j] = np.nanmax([grid[i, j], g[metric]])  # worst over other axes
+                grid[i, j] = worst([grid[i, j], g[metric]])  # the worst over other axes
                 ok[i, j] = min(ok[i, j], g["passes"])
-        fig, ax = plt.subplots(figsize=(7, 5), constrained_layout=True)
-        im = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis")
+        values = grid * scale
+        limit = _criterion(spec, name, groups)
+        fig, ax = plt.subplots(figsize=(8, 5.5), constrained_layout=True)
+        low, high = np.nanmin(values), np.nanmax(values)
+        if limit is not None:
+            centre = limit * scale
+            span = max(abs(high - centre), abs(centre - low), 1e-9 * abs(centre) + 1e-12)
+            cmap = "RdYlGn_r" if name != "min_sling_tension_N" else "RdYlGn"
+            norm = TwoSlopeNorm(vcenter=centre, vmin=centre - span, vmax=centre + span)
+            bar_label = f"{label} [{unit}] (criterion {centre:.3g} at the centre)"
+        else:
+            cmap = "viridis"
+            if name == "dynamic_amplification_factor":
+                # no criterion: from 1 (no dynamics) to at least 1.5, so that 1.02 against
+                # 1.03 looks as small as it is
+                low, high = 1.0, max(high, 1.5)
+            norm = plt.Normalize(vmin=low, vmax=max(high, low + 1e-9))
+            bar_label = f"{label} [{unit}]"
+        im = ax.imshow(values, origin="lower", aspect="auto", cmap=cmap, norm=norm)
         ax.set_xticks(range(len(tp)), [f"{t:g}" for t in tp])
         ax.set_yticks(range(len(hs)), [f"{h:g}" for h in hs])
         for i in range(len(hs)):
             for j in range(len(tp)):
-                if not np.isnan(grid[i, j]):
-                    ax.text(j, i, f"{grid[i, j]:.3g}\n{'ok' if ok[i, j] else 'FAIL'}",
-                            ha="center", va="center", color="w", fontsize=8)
-        ax.set_xlabel("Tp [s]")
-        ax.set_ylabel("Hs [m]")
-        ax.set_title(f"{spec.title}: most probable {spec.output.heatmap_metric}")
-        fig.colorbar(im, ax=ax)
+                if not np.isnan(values[i, j]):
+                    r, g_, b, _ = im.cmap(im.norm(values[i, j]))
+                    dark = 0.299 * r + 0.587 * g_ + 0.114 * b < 0.5
+                    ax.text(j, i, f"{values[i, j]:.3g}\n{'pass' if ok[i, j] else 'FAIL'}",
+                            ha="center", va="center", fontsize=10, fontweight="bold",
+                            color="white" if dark else "black")
+        ax.set_xlabel("peak period Tp [s]")
+        ax.set_ylabel("significant wave height Hs [m]")
+        ax.set_title(f"{spec.title}: most probable {label}")
+        fig.colorbar(im, ax=ax, label=bar_label)
         fig.savefig(out / "heatmap.png", dpi=100)
         plt.close(fig)
     if allowable and "sea.tp_s" in allowable[0]:
-        fig, ax = plt.subplots(figsize=(7, 5), constrained_layout=True)
+        fig, ax = plt.subplots(figsize=(8, 5.5), constrained_layout=True)
         heading_key = "sea.direction_deg"
-        headings = sorted({a.get(heading_key, 0.0) for a in allowable})
+        top = max(hs_grid) if hs_grid else None
+        headings = sorted({a.get(heading_key, 0.0) for a in allowable},
+                          key=lambda h: relative_heading_deg(h, vessel_heading_deg))
+        capped = False
         for h in headings:
             pts = sorted((a["sea.tp_s"], a["allowable_hs_m"]) for a in allowable
                          if a.get(heading_key, 0.0) == h)
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-",
-                    label=f"waves towards {h:g} deg")
-        ax.set_xlabel("Tp [s]")
+            beta = relative_heading_deg(h, vessel_heading_deg)
+            x, y = [p[0] for p in pts], [p[1] for p in pts]
+            line, = ax.plot(x, y, "o-", label=f"waves from {beta:g} deg ({_sea_name(beta)})")
+            at_top = [(xi, yi) for xi, yi in zip(x, y, strict=True)
+                      if top is not None and yi >= top]
+            if at_top:
+                capped = True
+                ax.plot([p[0] for p in at_top], [p[1] for p in at_top], "^", ms=11,
+                        mfc="none", color=line.get_color())
+        if capped:
+            ax.plot([], [], "^", ms=11, mfc="none", color="grey",
+                    label=f"every case passed up to the grid's largest Hs ({top:g} m): "
+                          f"the limit is the grid's")
+        ax.set_ylim(0.0, (top or 1.0) * 1.15)
+        ax.set_xlabel("peak period Tp [s]")
         ax.set_ylabel("allowable Hs [m]")
-        ax.set_title(f"{spec.title}: operability")
+        ax.set_title(f"{spec.title}: operability (headings relative to the vessel's bow)")
         ax.grid(alpha=0.3)
-        ax.legend()
+        ax.legend(fontsize=8, loc="lower right")
         fig.savefig(out / "operability.png", dpi=100)
+        plt.close(fig)
+    daf = [g for g in groups if "dnv_daf" in g and "mpm_dynamic_amplification_factor" in g
+           and "sea.hs_m" in g]
+    if daf:
+        fig, ax = plt.subplots(figsize=(8, 5.5), constrained_layout=True)
+        periods = sorted({g.get("sea.tp_s") for g in daf}, key=lambda v: (v is None, v))
+        for tp_value in periods:
+            sel = sorted((g for g in daf if g.get("sea.tp_s") == tp_value),
+                         key=lambda g: g["sea.hs_m"])
+            tag = f"Tp {tp_value:g} s" if tp_value is not None else "all"
+            line, = ax.plot([g["sea.hs_m"] for g in sel],
+                            [g["mpm_dynamic_amplification_factor"] for g in sel], "o-",
+                            label=f"simulated, most probable ({tag})")
+            ax.plot([g["sea.hs_m"] for g in sel], [g["dnv_daf"] for g in sel], "s--",
+                    color=line.get_color(), label=f"DNV Simplified Method ({tag})")
+        if spec.criteria.max_daf is not None:
+            ax.axhline(spec.criteria.max_daf, color="tab:red", lw=1, label="criterion")
+        ax.set_xlabel("significant wave height Hs [m]")
+        ax.set_ylabel("dynamic amplification factor [-]")
+        ax.set_title(f"{spec.title}: DAF, time domain and DNV's Simplified Method")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.savefig(out / "daf.png", dpi=100)
         plt.close(fig)
