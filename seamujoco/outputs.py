@@ -468,12 +468,16 @@ def plot_run(folder: Path, tables, title: str, payload_height: float | None = No
             ax.fill_betweenx(centre, low, high, color=colour, alpha=0.25,
                              label=f"|{name} force|: envelope per {width:.2g} m")
             ax.plot(mean, centre, color=colour, label=f"|{name} force|: mean")
+    else:
+        ax.text(0.5, 0.5, "the payload was not in the water", transform=ax.transAxes,
+                ha="center", va="center")
     ax.invert_yaxis()
     ax.set_xlabel("force [kN]")
     ax.set_ylabel("payload centre depth below the surface [m]")
     ax.set_title(f"Wave and drag force against depth{suffix}")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    if depth.size:
+        ax.legend(fontsize=8)
     fig.savefig(folder / "forces_depth.png", dpi=100)
     plt.close(fig)
 
