@@ -86,7 +86,6 @@ def _wind_speed(mean, amp, series, dz, z):
 @cached_njit(fastmath={"contract"})
 def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, hook, wire, xpos,
                       xmat, xipos, cvel, subtree_com, rootid, xfrc, mass_matrix, am_index, qpos,
-                      qvel,
                       qfrc_applied, axial, slide_qpos, slide_dof, top_links, body_mass,
                       material_lag, top_weight, out):
     """Payload and wire loads into xfrc (nbody, 6), the payload's added mass into
@@ -104,7 +103,7 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     payload, hook: body ids; wire (N,) body ids of the links; the other arrays are MjData's /
     MjModel's
     (xpos, xipos (nbody, 3), xmat (nbody, 9), cvel (nbody, 6), subtree_com (nbody, 3),
-    rootid = body_rootid, qvel (nv,)).
+    rootid = body_rootid, qpos (nq,)).
     """
     rho, rho_air, g = p[0], p[1], p[2]
     amp, omega, kx, ky, kw, phase = waves[0], waves[1], waves[2], waves[3], waves[4], waves[5]

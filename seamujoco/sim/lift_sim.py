@@ -116,7 +116,7 @@ class LiftLoads:
         self._arguments = (
             self.params, self.waves, self.current, self.wind_mean, self.gust_amp, self.gust,
             self.h.payload, self.h.hook, self.h.wire_ids, d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com,
-            self.rootid, d.xfrc_applied, d.M, self.am_index, d.qpos, d.qvel, d.qfrc_applied,
+            self.rootid, d.xfrc_applied, d.M, self.am_index, d.qpos, d.qfrc_applied,
             self.axial, h.slide_qpos, h.slide_dofs, h.top_links, model.body_mass,
             h.material_lag, h.top_weight, self.out)
         self._limit_arguments = (self.axial, h.slide_inverse_weight, model.opt.timestep,
