@@ -336,6 +336,17 @@ def _coinciding(series: list[np.ndarray], tolerance: float = 0.005) -> list[list
     return groups
 
 
+def _save_grid(plt, fig, axes, title: str, path: Path) -> None:
+    """A grid of time plots: grids, time on the bottom row, the title, saved and closed."""
+    for ax in axes.ravel():
+        ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    fig.suptitle(title)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
 def _depth_bins(depth: np.ndarray, values: np.ndarray, width: float):
     """Centres, means, minima and maxima of ``values`` in bins of ``width`` m of depth."""
     index = np.floor(depth / width).astype(int)
@@ -396,12 +407,7 @@ def plot_run(folder: Path, tables, title: str, payload_height: float | None = No
             ("pitch_deg", "pitch [deg]"), ("heading_deg", "heading [deg]")), strict=True):
         ax.plot(v["time_s"], v[key], lw=0.9)
         ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
-    for ax in axes[-1]:
-        ax.set_xlabel("time [s]")
-    fig.suptitle(f"Vessel motions{suffix}")
-    fig.savefig(folder / "vessel.png", dpi=100)
-    plt.close(fig)
+    _save_grid(plt, fig, axes, f"Vessel motions{suffix}", folder / "vessel.png")
 
     dp = tables.get("dp")
     if dp and len(dp.get("time_s", ())):
@@ -418,13 +424,8 @@ def plot_run(folder: Path, tables, title: str, payload_height: float | None = No
                 ("yaw_moment_command_N_m", "yaw moment command [kN m]", 1e3)), strict=True):
             ax.plot(dp["time_s"], dp[key] / scale, lw=0.9, color="tab:red")
             ax.set_ylabel(label)
-        for ax in axes.ravel():
-            ax.grid(alpha=0.3)
-        for ax in axes[-1]:
-            ax.set_xlabel("time [s]")
-        fig.suptitle(f"Dynamic positioning: pose and commands{suffix}")
-        fig.savefig(folder / "dp.png", dpi=100)
-        plt.close(fig)
+        _save_grid(plt, fig, axes, f"Dynamic positioning: pose and commands{suffix}",
+                   folder / "dp.png")
 
     t = p["time_s"]
     fig, axes = plt.subplots(3, 1, figsize=(10, 10), sharex=True, constrained_layout=True)
