@@ -104,11 +104,13 @@ class Recorder:
 
 
 class _Progress:
-    """Progress over simulated seconds: a tqdm bar (a terminal), a line per tenth of the
-    duration (a log or CI), or nothing."""
+    """Progress over simulated seconds (or frames: ``verb``, ``unit``): a tqdm bar (a
+    terminal), a line per tenth of the duration (a log or CI), or nothing."""
 
-    def __init__(self, duration: float, bar, lines: bool = False) -> None:
+    def __init__(self, duration: float, bar, lines: bool = False, verb: str = "simulating",
+                 unit: str = "s simulated") -> None:
         self.duration, self.bar, self.lines = duration, bar, lines
+        self.verb, self.unit = verb, unit
         self.next_tenth = 1
         self.started = time.perf_counter()
 
@@ -119,8 +121,8 @@ class _Progress:
             self.next_tenth = int(10 * t / self.duration + 1e-9) + 1
             elapsed = time.perf_counter() - self.started
             left = max(0.0, elapsed * (self.duration - t) / t)
-            print(f"simulating: {min(100, round(100 * t / self.duration)):3d} % "
-                  f"({t:.0f} of {self.duration:g} s simulated, {elapsed:.1f} s elapsed"
+            print(f"{self.verb}: {min(100, round(100 * t / self.duration)):3d} % "
+                  f"({t:.0f} of {self.duration:g} {self.unit}, {elapsed:.1f} s elapsed"
                   f"{f', about {left:.0f} s left' if t < self.duration - 1e-9 else ''})",
                   file=sys.stderr, flush=True)
 

@@ -29,8 +29,11 @@ from seamujoco.outputs import read_csv
 CAMERAS = ("overview", "follow", "underwater")
 SEA_SIZE = 160.0  # m, side of the drawn sea around the vessel
 SEA_POINTS = 97  # vertices per side (1.67 m apart)
-WET = (0.85, 0.1, 0.1, 1.0)
-DRY = (0.95, 0.8, 0.1, 1.0)
+WET = (0.8, 0.05, 0.05, 1.0)  # the paper's colours (Fig. 5): red while wet,
+DRY = (0.95, 0.8, 0.1, 1.0)  # yellow in air; both apart from the grey hull
+HULL = (0.72, 0.74, 0.77, 1.0)  # marine grey
+CRANE = (0.98, 0.76, 0.05, 1.0)  # safety yellow
+HOOK = (0.25, 0.25, 0.27, 1.0)
 
 
 @dataclass(frozen=True)
@@ -167,9 +170,14 @@ class Scene:
                 m.geom_rgba[g] = [0.15, 0.15, 0.15, 1.0]
         m.tendon_width[:] = 0.04
         m.tendon_rgba[:] = [0.9, 0.5, 0.1, 1.0]
-        seabed = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "seabed")
-        if seabed >= 0:  # finite where drawn: the infinite plane would hide the horizon
-            m.geom_size[seabed, :2] = SEA_SIZE / 2
+        for body, colour in (("vessel", HULL), ("crane_slew", CRANE), ("crane_boom", CRANE),
+                             ("hook", HOOK)):
+            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, body)
+            if b >= 0:
+                m.geom_rgba[m.body_geomadr[b]:m.body_geomadr[b] + m.body_geomnum[b]] = colour
+        self.seabed = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "seabed")
+        if self.seabed >= 0:  # finite where drawn: the infinite plane would hide the horizon
+            m.geom_size[self.seabed, :2] = SEA_SIZE / 2
         # quaternion blocks of qpos, normalised after interpolation
         self.quats = [int(m.jnt_qposadr[j]) + (3 if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE
                                                 else 0)
@@ -232,11 +240,15 @@ class Scene:
         vessel = d.xpos[self.vessel_body]
         name = self.options.camera
         if name == "overview":
-            cam.lookat[:] = 0.5 * (payload + vessel)
-            cam.distance, cam.azimuth, cam.elevation = 50.0, 60.0, -18.0  # from starboard
+            cam.lookat[:] = 0.3 * vessel + 0.7 * payload
+            cam.distance, cam.azimuth, cam.elevation = 36.0, 60.0, -18.0  # from starboard
         elif name == "follow":
+            # close on the payload (large in the frame), from 3 m above the mean surface so
+            # that the surface stays in view with the payload seen through it
             cam.lookat[:] = payload
-            cam.distance, cam.azimuth, cam.elevation = 16.0, 70.0, -25.0
+            cam.distance, cam.azimuth = 8.0, 70.0
+            cam.elevation = -math.degrees(math.asin(min(max((3.0 - payload[2]) / 8.0, 0.2),
+                                                        0.95)))
         else:  # under water, looking up at the payload from beside and below it
             cam.lookat[:] = payload
             cam.lookat[2] = min(payload[2], -2.0)  # the camera stays below the surface
@@ -250,6 +262,8 @@ class Scene:
         m = self.model
         m.geom_rgba[self.sea_geom, 3] = 0.3 if above else 0.0
         m.geom_rgba[self.sea_below_geom, 3] = 0.0 if above else 0.3
+        if self.seabed >= 0:  # seen from above through the sea, its edge is a grey wedge
+            m.geom_rgba[self.seabed, 3] = 0.0 if above else 1.0
 
     def frame(self, t: float) -> np.ndarray:
         wet = self.pose(t)
@@ -365,6 +379,20 @@ def _worker_frames(times: np.ndarray) -> np.ndarray:
     return np.stack([scene.frame(float(t)) for t in times])
 
 
+class _TqdmLike:
+    """The frame count of ``render`` onto a line-per-10 % progress (outputs._Progress)."""
+
+    def __init__(self, progress) -> None:
+        self.progress, self.n = progress, 0
+
+    def update(self, count: int) -> None:
+        self.n += count
+        self.progress.advance_to(self.n)
+
+    def close(self) -> None:
+        pass
+
+
 def render(run_dir, out, options: RenderOptions | None = None, progress: bool | None = None
            ) -> dict:
     """Render a recorded run into an MP4; returns {"frames", "seconds", "fps_drawn",
@@ -395,11 +423,16 @@ def render(run_dir, out, options: RenderOptions | None = None, progress: bool | 
     except OSError as exc:
         raise InputError(f"--out {out}: cannot be written ({exc.strerror})") from None
     tmp = out.with_name(out.stem + ".part.mp4")
-    if progress is None:
-        progress = sys.stderr.isatty()
     from tqdm import tqdm
 
-    bar = tqdm(total=len(times), unit="frame", desc=f"rendering {out.name}", disable=not progress)
+    from seamujoco.outputs import _Progress
+
+    if progress is None and not sys.stderr.isatty():  # a log or CI: a line per 10 % of frames
+        bar = _TqdmLike(_Progress(len(times), None, lines=True, verb=f"rendering {out.name}",
+                                  unit="frames"))
+    else:
+        bar = tqdm(total=len(times), unit="frame", desc=f"rendering {out.name}",
+                   disable=not progress)
     t0 = time.perf_counter()
     first = None  # (time, frames) when the first frames were written: start-up done
     written = False

@@ -157,3 +157,25 @@ def test_a_damaged_run_folder_is_one_line_exit_2(run_dir, tmp_path, capsys, dama
     if damage == "tampered environment":
         assert "does not match its fingerprint" in err
     assert not (tmp_path / "x.mp4").exists()
+
+
+def test_follow_camera_keeps_the_payload_large_and_apart_from_the_hull(run_dir, monkeypatch):
+    """Issue 16: in the follow camera the payload covers at least 2 % of the frame (its
+    footprint: the pixels that change when it is not drawn), in the air and under water; its
+    colours stand apart from the hull's."""
+    from seamujoco import render as rendering
+
+    scene = Scene(run_dir, RenderOptions(camera="follow"))
+    try:
+        for t in (2.0, 12.0):  # above the water, then 3 m under it
+            drawn = scene.frame(t).astype(int)
+            monkeypatch.setattr(rendering, "WET", (*rendering.WET[:3], 0.0))
+            monkeypatch.setattr(rendering, "DRY", (*rendering.DRY[:3], 0.0))
+            hidden = scene.frame(t).astype(int)
+            monkeypatch.undo()
+            footprint = np.abs(drawn - hidden).max(axis=2) > 30
+            assert footprint.mean() >= 0.02, (t, footprint.mean())
+    finally:
+        scene.close()
+    for colour in (rendering.WET, rendering.DRY):
+        assert np.linalg.norm(np.subtract(colour[:3], rendering.HULL[:3])) > 0.5
