@@ -135,13 +135,13 @@ class VesselSimulation:
     def start_on_steady_state(self, extra_stiffness: np.ndarray | None = None) -> None:
         """Put the vessel on its linear steady-state response to the sea's components at
         t = 0 (seamujoco.hydro.rao.steady_state: motions, velocities and radiation states of
-        the frequency-domain solution from the same database), so that a run starts without
-        the transient of a vessel at rest in a developed sea. The lift moves with the vessel:
-        the crane rigidly; the wire, hanging, translates with the crane tip without turning
-        with the hull (its top ball joint takes the hull's angular velocity back: a pendulum
-        does not follow motions far above its own frequency); the payload, re-placed under
-        the hook, with the hook's velocity. extra_stiffness (6, 6): springs the run adds (a
-        soft mooring)."""
+        this time-domain model's own frequency response), so that a run starts without the
+        transient of a vessel at rest in a developed sea. The lift moves with the vessel: the
+        crane rigidly; the wire hangs plumb from the displaced tip and translates with it
+        without turning with the hull (its top ball joint takes the hull's angular velocity
+        back: a pendulum does not follow motions far above its own frequency); the lift
+        settles on its loads and the payload gets the hook's velocity. extra_stiffness
+        (6, 6): springs the run adds (a soft mooring)."""
         m, d, h = self.model, self.data, self.handles
         spec = self.vessel.spec
         heading = spec.initial_heading_rad
