@@ -112,6 +112,9 @@ class Scene:
         self.wet = payload["submerged_fraction"] > 0.0
         self.depth = payload["payload_depth_m"]
         self.tension = crane["wire_tension_N"]
+        # the inset graph's time span: the rendered window
+        self.window = (self.record_times[0] if options.start is None else options.start,
+                       self.record_times[-1] if options.end is None else options.end)
         x0, y0 = sc.vessel.initial_position_m
         self.sea_x, self.sea_y, faces = sea_grid((x0, y0))
 
@@ -130,13 +133,20 @@ class Scene:
                              height=256)
             spec.worldbody.add_light(pos=[0, 0, 100], dir=[0.3, 0.2, -1],
                                      type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
-                                     diffuse=[0.6, 0.6, 0.6])
+                                     diffuse=[0.5, 0.5, 0.5])
+            # a low sun ahead of the cameras: its glints on the wave slopes make the waves read
+            spec.worldbody.add_light(pos=[0, 0, 100], dir=[-0.6, -0.5, -0.45],
+                                     type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
+                                     diffuse=[0.3, 0.3, 0.3], specular=[0.6, 0.6, 0.6])
             verts = np.column_stack([self.sea_x, self.sea_y, np.zeros_like(self.sea_x)])
             mesh = spec.add_mesh(name="sea", uservert=verts.ravel().tolist(),
                                  userface=faces.ravel().tolist())
             mesh.inertia = mujoco.mjtMeshInertia.mjMESH_INERTIA_SHELL
+            # glossy: the low sun's highlights on the wave slopes make the waves read
+            spec.add_material(name="sea", specular=1.0, shininess=0.6, rgba=[1, 1, 1, 1])
             spec.worldbody.add_geom(name="sea", type=mujoco.mjtGeom.mjGEOM_MESH,
                                     meshname="sea", contype=0, conaffinity=0, mass=0.0,
+                                    material="sea",
                                     rgba=[0.1, 0.35, 0.55, 0.3])  # more hides the payload
             # the same surface seen from below (faces wound the other way)
             under = spec.add_mesh(name="sea_below", uservert=verts.ravel().tolist(),
@@ -272,7 +282,10 @@ class Scene:
         self._aim()
         self.renderer.update_scene(self.data, self.camera)
         image = self.renderer.render()
-        return overlay(image, self._caption(t, wet))
+        window = (self.record_times >= self.window[0] - 1e-9) & (
+            self.record_times <= self.window[1] + 1e-9)
+        return inset(overlay(image, self._caption(t, wet)), self.record_times[window],
+                     self.tension[window] / 1e3, self.depth[window], t)
 
     def _caption(self, t: float, wet: bool) -> str:
         i = self._record_index(t)
@@ -282,6 +295,50 @@ class Scene:
                  else "calm")
         return (f"t = {t:7.1f} s   {state}   wire {self.tension[i] / 1e3:6.1f} kN   "
                 f"payload depth {self.depth[i]:6.2f} m{'   WET' if wet else ''}")
+
+
+def inset(image: np.ndarray, times: np.ndarray, tension: np.ndarray, depth: np.ndarray,
+          t: float) -> np.ndarray:
+    """A graph in the bottom-left corner: wire tension (kN, orange) and payload depth (m,
+    cyan, down) against time over the rendered window, each scaled to its range (given in
+    the labels), and a cursor at the frame's time t."""
+    from PIL import Image, ImageDraw, ImageFont
+
+    if len(times) < 2:
+        return image
+    height, width = image.shape[:2]
+    w, h = int(0.4 * width), int(0.24 * height)
+    x0, y0 = 8, height - h - 8
+    pil = Image.fromarray(image)
+    layer = Image.new("RGBA", pil.size, (0, 0, 0, 0))
+    draw = ImageDraw.Draw(layer)
+    draw.rectangle([x0, y0, x0 + w, y0 + h], fill=(0, 0, 0, 150))
+    size = max(10, height // 48)
+    try:
+        font = ImageFont.load_default(size=size)
+    except TypeError:  # older Pillow
+        font = ImageFont.load_default()
+    top, bottom = y0 + 2 * size + 8, y0 + h - 6
+    span = max(times[-1] - times[0], 1e-9)
+
+    def x_of(time):
+        return x0 + 6 + (w - 12) * (time - times[0]) / span
+
+    for values, colour, label, row in ((tension, (255, 160, 40), "wire tension", 0),
+                                       (-depth, (80, 220, 255), "payload depth", 1)):
+        low, high = float(np.min(values)), float(np.max(values))
+        scale = (bottom - top) / max(high - low, 1e-9)
+        points = [(x_of(a), bottom - (v - low) * scale) for a, v in zip(times, values,
+                                                                         strict=True)]
+        draw.line(points, fill=(*colour, 255), width=2)
+        shown = (low, high) if row == 0 else (-high, -low)
+        unit = "kN" if row == 0 else "m"
+        draw.text((x0 + 6, y0 + 4 + row * (size + 2)),
+                  f"{label} {shown[0]:.3g} to {shown[1]:.3g} {unit}", fill=(*colour, 255),
+                  font=font)
+    cursor = x_of(min(max(t, times[0]), times[-1]))
+    draw.line([(cursor, top), (cursor, bottom)], fill=(255, 255, 255, 230), width=1)
+    return np.asarray(Image.alpha_composite(pil.convert("RGBA"), layer).convert("RGB"))
 
 
 def overlay(image: np.ndarray, text: str) -> np.ndarray:

@@ -179,3 +179,33 @@ def test_follow_camera_keeps_the_payload_large_and_apart_from_the_hull(run_dir, 
         scene.close()
     for colour in (rendering.WET, rendering.DRY):
         assert np.linalg.norm(np.subtract(colour[:3], rendering.HULL[:3])) > 0.5
+
+
+def test_the_inset_graph_draws_tension_and_depth_with_a_moving_cursor():
+    """Issue 16: the inset (bottom left) carries the wire tension (orange) and the payload
+    depth (cyan) over the window, and its cursor moves with the frame's time."""
+    from seamujoco.render import inset
+
+    times = np.linspace(0.0, 10.0, 101)
+    blank = np.full((480, 640, 3), 128, np.uint8)
+    early = inset(blank, times, 40.0 + np.sin(times), 0.3 * times, 2.0).astype(int)
+    late = inset(blank, times, 40.0 + np.sin(times), 0.3 * times, 8.0).astype(int)
+    box = early[480 - int(0.24 * 480) - 8:472, 8:8 + 256]
+    orange = (box[..., 0] > 200) & (box[..., 1] > 120) & (box[..., 2] < 90)
+    cyan = (box[..., 0] < 120) & (box[..., 1] > 180) & (box[..., 2] > 200)
+    assert orange.sum() > 200 and cyan.sum() > 200
+    moved = np.flatnonzero(np.abs(early - late).max(axis=(0, 2)) > 50)
+    assert moved.size and moved.min() < 8 + 0.3 * 256 < 8 + 0.7 * 256 < moved.max()
+    assert (early[:300] == blank[:300]).all()  # the rest of the frame is untouched
+
+
+def test_the_sea_shows_the_waves(run_dir):
+    """Issue 16: the sea's shading follows the wave field: in the overview, the open sea
+    (right of the hull, clear of the inset) changes by more than 5 grey levels on average in
+    2 s of waves of Tp 7 s (a flat-looking sea changed by 2)."""
+    scene = Scene(run_dir, RenderOptions(camera="overview"))
+    try:
+        a, b = (scene.frame(t)[300:470, 300:620].astype(float) for t in (4.0, 6.0))
+    finally:
+        scene.close()
+    assert np.abs(a - b).mean() > 5.0
