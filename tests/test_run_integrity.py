@@ -192,7 +192,7 @@ def test_bad_input_found_while_building_leaves_the_old_run_whole(tmp_path):
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
 def test_a_signal_at_any_moment_of_a_forced_run_is_exit_130_and_never_a_mixed_folder(
         tmp_path, signum):
-    """Ctrl-C or SIGTERM from the first instant the process catches it (imports, loading,
+    """Ctrl-C or SIGTERM from the first instant our code runs (imports, loading,
     building) to the stepping: exit 130, "interrupted" on stderr without a traceback, and the folder holds
     the old run whole or the new one marked interrupted (never lost in an import's callback:
     the run does not go on to complete)."""
@@ -202,9 +202,11 @@ def test_a_signal_at_any_moment_of_a_forced_run_is_exit_130_and_never_a_mixed_fo
                                  str(out), "--force", "--no-plots"], stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, text=True)
         started = time.monotonic()
-        # Python's own start-up comes before any of our code: the signal is sent once the
-        # process catches it, at ``delay`` or later
-        while not _catches(proc.pid, signum) and proc.poll() is None:
+        # Python's own start-up comes before any of our code: the signal is sent once our
+        # first line has run, at ``delay`` or later. Its mark is SIGTERM's handler: Python
+        # catches SIGINT from its own start (and a Ctrl-C while it imports its site module is
+        # its fatal error, not ours), SIGTERM only from our first line
+        while not _catches(proc.pid, signal.SIGTERM) and proc.poll() is None:
             time.sleep(0.001)
         time.sleep(max(0.0, delay - (time.monotonic() - started)))
         proc.send_signal(signum)
