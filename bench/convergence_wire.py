@@ -28,7 +28,7 @@ from seamujoco.sim.lift_sim import LiftSimulation
 RHO = 1025.0
 
 
-def simulate(p: lift.LiftParameters, dt: float, slack: float | None) -> tuple[float, float, float]:
+def simulate(p: lift.LiftParameters, dt: float, slack: float | None) -> tuple[float, int, float]:
     """Bounce period (s) after a 0.05 m/s kick from the static state, or with ``slack`` the
     peak tip tension (N) after the hook drops that far onto the unstretched wire; elastic
     segments; CPU us per step."""

@@ -33,8 +33,8 @@ from seamujoco.hydro.payload import (
 PARAMS = ("rho", "rho_air", "g", "depth", "wheeler", "size_x", "size_y", "size_z",
           "cd_x", "cd_y", "cd_z", "ca", "cs", "ce", "slam_depth", "wind_cd",
           "wire_d", "wire_cn", "wire_ct", "segment", "wind_cos", "wind_sin",
-          "timestep", "payout_speed", "current_z0", "current_dz", "wind_dz", "payout_rate",
-          "hook_volume", "hook_drag_area")
+          "payout_speed", "current_z0", "current_dz", "wind_dz", "payout_rate", "hook_volume",
+          "hook_drag_area")
 PARAM_INDEX = {name: i for i, name in enumerate(PARAMS)}
 # diagnostics written each step
 OUTPUTS = ("submerged_volume_m3", "submerged_fraction", "depth_m", "lowest_depth_m",
@@ -147,7 +147,7 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     for m in range(gust.shape[1]):
         _, series[m] = _sincos(gust[0, m] * t + gust[1, m])
     wcos, wsin = p[20], p[21]
-    z0, dzc, dzw = p[24], p[25], p[26]
+    z0, dzc, dzw = p[23], p[24], p[25]
 
     # ---- payload -------------------------------------------------------------------------
     v = np.empty(3)
@@ -223,7 +223,7 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
             fz += qn * nz + qt * ez
         lift_z = rho * g * area_w * seg * wet
         # the material's lag behind the winch (see above), up the link's axis when du/dt > 0
-        lag = body_mass[b] * material_lag[i] * p[27]
+        lag = body_mass[b] * material_lag[i] * p[26]
         xfrc[b, 0] = fx + lag * ex
         xfrc[b, 1] = fy + lag * ey
         xfrc[b, 2] = fz + lift_z + lag * ez
@@ -242,13 +242,13 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     if hz < zeta[n_wire + 1]:
         ucx, ucy = _current(current, z0, dzc, hz)
         ux, uy, uz = vel[0, n_wire + 1] + ucx, vel[1, n_wire + 1] + ucy, vel[2, n_wire + 1]
-        density, hook_lift = rho, rho * g * p[28]
+        density, hook_lift = rho, rho * g * p[27]
     else:
         speed = _wind_speed(wind_mean, gust_amp, series, dzw, hz)
         ux, uy, uz = speed * wcos, speed * wsin, 0.0
         density, hook_lift = rho_air, 0.0
     rx, ry, rz = ux - hvx, uy - hvy, uz - hvz
-    q = 0.5 * density * p[29] * math.sqrt(rx * rx + ry * ry + rz * rz)
+    q = 0.5 * density * p[28] * math.sqrt(rx * rx + ry * ry + rz * rz)
     xfrc[hook, 0] = q * rx
     xfrc[hook, 1] = q * ry
     xfrc[hook, 2] = q * rz + hook_lift
@@ -257,7 +257,7 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     xfrc[hook, 5] = 0.0
 
     # ---- the winch in the segments' dampers; the top links' weight less their loads ------
-    wire_payout_kernel(axial, p[23], g, slide_qpos, slide_dof, top_links, body_mass, xfrc,
+    wire_payout_kernel(axial, p[22], g, slide_qpos, slide_dof, top_links, body_mass, xfrc,
                        qpos, qfrc_applied, top_weight)
 
     out[0], out[1], out[2], out[3] = volume, fraction, zeta0 - cz, lowest

@@ -9,8 +9,8 @@ omega_max^2 <= 4 k / (mu l) (Gershgorin), so that a spring integrated explicitly
 for dt < l / c with c = sqrt(EA / mu) the axial wave speed (3290 m/s for steel wire rope).
 
 A spring the step cannot resolve is integrated by the theta method: its force is taken at the
-predicted stretch s + theta dt s' (s' at the step's end), which puts theta dt^2 k into the
-mass matrix (or, for a constraint, into its compliance). For one degree of freedom, symplectic
+predicted stretch s + theta dt s' (s' at the step's end), which the MuJoCo limit that carries
+it takes into its compliance (``limit_parameters``). For one degree of freedom, symplectic
 Euler with that force is stable for any step when theta >= 1/2 - 2 / x, x = (omega dt)^2
 (eigenvalues of the step's amplification matrix; theta = 0 is plain symplectic Euler, stable
 for x < 4). The price is a numerical damping, to first order a damper theta dt k in parallel

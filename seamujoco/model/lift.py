@@ -302,13 +302,20 @@ def set_sling_compliance(model: mujoco.MjModel, p: LiftParameters) -> None:
                               model.tendon_solref_lim[tendon], model.tendon_solimp_lim[tendon])
 
 
-def set_wire_compliance(model: mujoco.MjModel, p: LiftParameters, length: float) -> None:
+def set_wire_compliance(model: mujoco.MjModel, p: LiftParameters, length: float,
+                        joints: np.ndarray | None = None,
+                        inverse_weight: np.ndarray | None = None) -> np.ndarray:
     """The elastic segments' limits for an unstretched wire ``length``
-    (``LiftParameters.axial_coefficients``, seamujoco.hydro.wire.set_segment_limits)."""
-    joints = np.array(resolve_slides(model), dtype=np.int64)
+    (``LiftParameters.axial_coefficients``, seamujoco.hydro.wire.set_segment_limits); joints
+    and their inverse weights as resolved (LiftHandles), by default looked up. Returns the
+    coefficients (3, n)."""
+    if joints is None:
+        joints = np.array(resolve_slides(model), dtype=np.int64)
+        inverse_weight = model.dof_invweight0[model.jnt_dofadr[joints]]
     axial = p.axial_coefficients(length, len(joints), model.opt.timestep)
-    wire.set_segment_limits(axial, model.dof_invweight0[model.jnt_dofadr[joints]],
-                            model.opt.timestep, joints, model.jnt_solref, model.jnt_solimp)
+    wire.set_segment_limits(axial, inverse_weight, model.opt.timestep, joints,
+                            model.jnt_solref, model.jnt_solimp)
+    return axial
 
 
 def resolve_slides(model: mujoco.MjModel) -> list[int]:
@@ -416,10 +423,8 @@ def apply_wire_forces(model, data, handles, p, payout_speed: float = 0.0) -> Non
     """After mj_step1, for a step with ``payout_speed`` m/s of payout (what LiftLoads does
     inside its kernel): the segments' limits for the current length and the winch's share of
     their stretch rate (``wire_payout_kernel``)."""
-    length = wire_length(model, handles, p)
-    coefficients = p.axial_coefficients(length, handles.axial_segments, model.opt.timestep)
-    wire.set_segment_limits(coefficients, handles.slide_inverse_weight, model.opt.timestep,
-                            handles.slide_joints, model.jnt_solref, model.jnt_solimp)
+    coefficients = set_wire_compliance(model, p, wire_length(model, handles, p),
+                                       handles.slide_joints, handles.slide_inverse_weight)
     wire_payout_kernel(coefficients, payout_speed, -model.opt.gravity[2], handles.slide_qpos,
                        handles.slide_dofs, handles.top_links, model.body_mass,
                        data.xfrc_applied, data.qpos, data.qfrc_applied, handles.top_weight)

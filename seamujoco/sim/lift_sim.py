@@ -94,7 +94,7 @@ class LiftLoads:
             wind_cd=c.wind_drag, wire_d=params.wire_diameter, wire_cn=c.wire_drag_normal,
             wire_ct=c.wire_drag_tangential, segment=params.wire_length / params.segments,
             wind_cos=math.cos(wind.direction), wind_sin=math.sin(wind.direction),
-            timestep=model.opt.timestep, payout_speed=0.0, current_z0=bottom,
+            payout_speed=0.0, current_z0=bottom,
             current_dz=zc[1] - zc[0], wind_dz=zw[1] - zw[0], payout_rate=0.0,
             hook_volume=params.hook_displacement, hook_drag_area=params.hook_drag)
         self.params = np.array([values[name] for name in _lift_kernel.PARAMS], float)
@@ -115,7 +115,7 @@ class LiftLoads:
         # the kernel's arrays after t: views into MjData and our own, the same every step
         self._arguments = (
             self.params, self.waves, self.current, self.wind_mean, self.gust_amp, self.gust,
-            self.h.payload, self.h.hook, self.h.wire_ids, d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com,
+            h.payload, h.hook, h.wire_ids, d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com,
             self.rootid, d.xfrc_applied, d.M, self.am_index, d.qpos, d.qfrc_applied,
             self.axial, h.slide_qpos, h.slide_dofs, h.top_links, model.body_mass,
             h.material_lag, h.top_weight, self.out)
