@@ -131,19 +131,20 @@ class _Progress:
             self.bar.close()
 
 
-def progress_bar(duration: float, enabled: bool | None) -> _Progress:
-    """tqdm over simulated seconds with its ETA on stderr when it is a terminal; when it is
-    not (``enabled`` None: a log, CI), a line per 10 %; ``enabled`` False: nothing."""
+def progress_bar(duration: float, enabled: bool | None, verb: str = "simulating",
+                 what: str = "s simulated", **bar) -> _Progress:
+    """tqdm over simulated seconds (or what ``verb``, ``what`` and the tqdm options ``bar``
+    say: a render's frames) with its ETA on stderr when it is a terminal; when it is not
+    (``enabled`` None: a log, CI), a line per 10 %; ``enabled`` False: nothing."""
     if enabled is None and not sys.stderr.isatty():
-        return _Progress(duration, None, lines=True)
+        return _Progress(duration, None, True, verb, what)
     if not enabled and enabled is not None:
         return _Progress(duration, None)
     from tqdm import tqdm
 
-    return _Progress(duration, tqdm(
-        total=duration, unit="s sim", desc="simulating",
-        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.0f} s "
-                   "[{elapsed}<{remaining}, {rate_fmt}]"))
+    bar = bar or {"unit": "s sim", "bar_format": "{desc}: {percentage:3.0f}%|{bar}| "
+                  "{n:.1f}/{total:.0f} s [{elapsed}<{remaining}, {rate_fmt}]"}
+    return _Progress(duration, tqdm(total=duration, desc=verb, **bar))
 
 
 def summary(sc, env, status, failure, tables, extremes, declarations, *, simulated, cpu, wall,
@@ -339,7 +340,9 @@ def _coinciding(series: list[np.ndarray], tolerance: float = 0.005) -> list[list
 
 
 def _save_grid(plt, fig, axes, title: str, path: Path) -> None:
-    """A grid of time plots: grids, time on the bottom row, the title, saved and closed."""
+    """A grid (or a column) of time plots: grids, time on the bottom row, the title, saved
+    and closed."""
+    axes = axes.reshape(axes.shape[0], -1)
     for ax in axes.ravel():
         ax.grid(alpha=0.3)
     for ax in axes[-1]:
@@ -395,12 +398,7 @@ def plot_run(folder: Path, tables, title: str, payload_height: float | None = No
     axes[3].axhline(0.0, color="tab:blue", lw=0.8)
     axes[3].set_ylabel("above the local surface [m]")
     axes[3].legend(loc="upper right", fontsize=8)
-    axes[-1].set_xlabel("time [s]")
-    for ax in axes:
-        ax.grid(alpha=0.3)
-    axes[0].set_title(f"Positions{suffix}")
-    fig.savefig(folder / "positions.png", dpi=100)
-    plt.close(fig)
+    _save_grid(plt, fig, axes, f"Positions{suffix}", folder / "positions.png")
 
     fig, axes = plt.subplots(3, 2, figsize=(12, 8), sharex=True, constrained_layout=True)
     for ax, (key, label) in zip(axes.T.ravel(), (
@@ -420,11 +418,11 @@ def plot_run(folder: Path, tables, title: str, payload_height: float | None = No
                 ax.plot(dp["time_s"], dp[f"{name}_{kind}_{unit}"], style, lw=0.9, label=kind)
             ax.set_ylabel(f"{name} [{unit}]")
             ax.legend(loc="upper right", fontsize=8)
-        for ax, (key, label, scale) in zip(axes[:, 1], (
-                ("surge_force_command_N", "surge force command [kN]", 1e3),
-                ("sway_force_command_N", "sway force command [kN]", 1e3),
-                ("yaw_moment_command_N_m", "yaw moment command [kN m]", 1e3)), strict=True):
-            ax.plot(dp["time_s"], dp[key] / scale, lw=0.9, color="tab:red")
+        for ax, (key, label) in zip(axes[:, 1], (
+                ("surge_force_command_N", "surge force command [kN]"),
+                ("sway_force_command_N", "sway force command [kN]"),
+                ("yaw_moment_command_N_m", "yaw moment command [kN m]")), strict=True):
+            ax.plot(dp["time_s"], dp[key] / 1e3, lw=0.9, color="tab:red")
             ax.set_ylabel(label)
         _save_grid(plt, fig, axes, f"Dynamic positioning: pose and commands{suffix}",
                    folder / "dp.png")
@@ -453,13 +451,10 @@ def plot_run(folder: Path, tables, title: str, payload_height: float | None = No
             ax.axvline(when, color="tab:red", lw=0.6, alpha=0.5,
                        label="slamming starts" if k == 0 and ax is axes[2] else None)
     axes[2].set_ylabel("splash-zone force [kN]")
-    axes[2].set_xlabel("time [s]")
     for ax in axes:
-        ax.grid(alpha=0.3)
         ax.legend(loc="upper right", fontsize=8)
-    axes[0].set_title(f"Crane and payload forces{suffix}")
-    fig.savefig(folder / "forces_time.png", dpi=100)
-    plt.close(fig)
+    _save_grid(plt, fig, axes, f"Crane and payload forces{suffix}",
+               folder / "forces_time.png")
 
     fig, ax = plt.subplots(figsize=(8, 6), constrained_layout=True)
     wet = p["submerged_fraction"] > 0

@@ -112,9 +112,12 @@ class Scene:
         self.wet = payload["submerged_fraction"] > 0.0
         self.depth = payload["payload_depth_m"]
         self.tension = crane["wire_tension_N"]
-        # the inset graph's time span: the rendered window
-        self.window = (self.record_times[0] if options.start is None else options.start,
-                       self.record_times[-1] if options.end is None else options.end)
+        # the inset graph: tension and depth over the rendered window
+        start = self.record_times[0] if options.start is None else options.start
+        end = self.record_times[-1] if options.end is None else options.end
+        window = (self.record_times >= start - 1e-9) & (self.record_times <= end + 1e-9)
+        self.inset_series = (self.record_times[window], self.tension[window] / 1e3,
+                             self.depth[window])
         x0, y0 = sc.vessel.initial_position_m
         self.sea_x, self.sea_y, faces = sea_grid((x0, y0))
 
@@ -134,7 +137,7 @@ class Scene:
             spec.worldbody.add_light(pos=[0, 0, 100], dir=[0.3, 0.2, -1],
                                      type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
                                      diffuse=[0.5, 0.5, 0.5])
-            # a low sun ahead of the cameras: its glints on the wave slopes make the waves read
+            # a low sun ahead of the cameras, for the sea's glints (its material below)
             spec.worldbody.add_light(pos=[0, 0, 100], dir=[-0.6, -0.5, -0.45],
                                      type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
                                      diffuse=[0.3, 0.3, 0.3], specular=[0.6, 0.6, 0.6])
@@ -282,10 +285,7 @@ class Scene:
         self._aim()
         self.renderer.update_scene(self.data, self.camera)
         image = self.renderer.render()
-        window = (self.record_times >= self.window[0] - 1e-9) & (
-            self.record_times <= self.window[1] + 1e-9)
-        return inset(overlay(image, self._caption(t, wet)), self.record_times[window],
-                     self.tension[window] / 1e3, self.depth[window], t)
+        return inset(overlay(image, self._caption(t, wet)), *self.inset_series, t)
 
     def _caption(self, t: float, wet: bool) -> str:
         i = self._record_index(t)
@@ -436,26 +436,11 @@ def _worker_frames(times: np.ndarray) -> np.ndarray:
     return np.stack([scene.frame(float(t)) for t in times])
 
 
-class _TqdmLike:
-    """The frame count of ``render`` onto a line-per-10 % progress (outputs._Progress)."""
-
-    def __init__(self, progress) -> None:
-        self.progress, self.n = progress, 0
-
-    def update(self, count: int) -> None:
-        self.n += count
-        self.progress.advance_to(self.n)
-
-    def close(self) -> None:
-        pass
-
-
 def render(run_dir, out, options: RenderOptions | None = None, progress: bool | None = None
            ) -> dict:
     """Render a recorded run into an MP4; returns {"frames", "seconds", "fps_drawn",
     "fps_after_startup"} (frames per second overall, and once the first frames are out)."""
     import multiprocessing
-    import sys
     import time
 
     import imageio.v2 as imageio
@@ -480,16 +465,10 @@ def render(run_dir, out, options: RenderOptions | None = None, progress: bool | 
     except OSError as exc:
         raise InputError(f"--out {out}: cannot be written ({exc.strerror})") from None
     tmp = out.with_name(out.stem + ".part.mp4")
-    from tqdm import tqdm
+    from seamujoco.outputs import progress_bar
 
-    from seamujoco.outputs import _Progress
-
-    if progress is None and not sys.stderr.isatty():  # a log or CI: a line per 10 % of frames
-        bar = _TqdmLike(_Progress(len(times), None, lines=True, verb=f"rendering {out.name}",
-                                  unit="frames"))
-    else:
-        bar = tqdm(total=len(times), unit="frame", desc=f"rendering {out.name}",
-                   disable=not progress)
+    bar = progress_bar(len(times), progress, f"rendering {out.name}", "frames", unit="frame")
+    done = 0
     t0 = time.perf_counter()
     first = None  # (time, frames) when the first frames were written: start-up done
     written = False
@@ -507,7 +486,8 @@ def render(run_dir, out, options: RenderOptions | None = None, progress: bool | 
                         first = (time.perf_counter(), len(frames))
                     for image in frames:
                         writer.append_data(image)
-                    bar.update(len(frames))
+                    done += len(frames)
+                    bar.advance_to(done)
         else:
             _worker_init(str(run_dir), options)
             try:
@@ -516,7 +496,8 @@ def render(run_dir, out, options: RenderOptions | None = None, progress: bool | 
                         writer.append_data(image)
                     if first is None:
                         first = (time.perf_counter(), len(chunk))
-                    bar.update(len(chunk))
+                    done += len(chunk)
+                    bar.advance_to(done)
             finally:
                 _WORKER.pop("scene").close()
         written = True
