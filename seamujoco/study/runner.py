@@ -260,7 +260,6 @@ def group_extremes(spec: StudySpec, cases: list[Case], rows: list[dict]) -> list
     groups: dict[tuple, list[dict]] = {}
     for r in rows:
         groups.setdefault(tuple(r.get(k) for k in axes), []).append(r)
-    crit = spec.criteria
     out = []
     for key, members in groups.items():
         ok = [m for m in members if m["status"] == "completed"]
@@ -287,13 +286,12 @@ def group_extremes(spec: StudySpec, cases: list[Case], rows: list[dict]) -> list
                     [m["max_contact_force_N"] for m in landed])
             static = ok[0]["static_sling_tension_N"]
             g["static_sling_tension_N"] = static
-            passes = g["mpm_min_sling_tension_N"] >= crit.slack_fraction * static
-            if crit.safe_working_load_N is not None:
-                passes &= g["mpm_max_wire_tension_N"] <= crit.safe_working_load_N
-            if crit.max_daf is not None:
-                passes &= g["mpm_dynamic_amplification_factor"] <= crit.max_daf
-            if crit.max_slamming_N is not None:
-                passes &= g["mpm_max_slamming_force_N"] <= crit.max_slamming_N
+            passes = True
+            for name in _METRICS:  # each criterion the study sets, on its most probable value
+                limit = _criterion(spec, name, static)
+                if limit is not None:
+                    value = g["mpm_" + name]
+                    passes &= value >= limit if name == "min_sling_tension_N" else value <= limit
             g["passes"] = float(passes and len(ok) == len(members))
             for k in ("dnv_daf", "dnv_slack"):
                 if k in ok[0]:
@@ -343,19 +341,19 @@ _METRICS = {"dynamic_amplification_factor": ("dynamic amplification factor", "-"
             "max_slamming_force_N": ("maximum slamming force", "kN", 1e-3)}
 
 
-def _criterion(spec: StudySpec, metric: str, groups: list[dict]) -> float | None:
-    """The criterion's limit of a heat-map metric (SI), where the study has one."""
+def _criterion(spec: StudySpec, metric: str, static_sling_tension: float | None
+               ) -> float | None:
+    """The criterion's limit of a metric (SI), where the study sets one: the most probable
+    minimum sling tension at least slack_fraction of the static one, the others at most
+    their limits."""
     crit = spec.criteria
-    if metric == "dynamic_amplification_factor":
-        return crit.max_daf
-    if metric == "max_wire_tension_N":
-        return crit.safe_working_load_N
-    if metric == "max_slamming_force_N":
-        return crit.max_slamming_N
     if metric == "min_sling_tension_N":
-        statics = [g["static_sling_tension_N"] for g in groups if "static_sling_tension_N" in g]
-        return crit.slack_fraction * statics[0] if statics else None
-    return None
+        if static_sling_tension is None:
+            return None
+        return crit.slack_fraction * static_sling_tension
+    return {"dynamic_amplification_factor": crit.max_daf,
+            "max_wire_tension_N": crit.safe_working_load_N,
+            "max_slamming_force_N": crit.max_slamming_N}.get(metric)
 
 
 def relative_heading_deg(direction_deg: float, vessel_heading_deg: float) -> float:
@@ -409,7 +407,8 @@ def plot_study(spec: StudySpec, groups, allowable, axes, out: Path,
                 grid[i, j] = worst([grid[i, j], g[metric]])  # the worst over other axes
                 ok[i, j] = min(ok[i, j], g["passes"])
         values = grid * scale
-        limit = _criterion(spec, name, groups)
+        statics = [g["static_sling_tension_N"] for g in groups if "static_sling_tension_N" in g]
+        limit = _criterion(spec, name, statics[0] if statics else None)
         fig, ax = plt.subplots(figsize=(8, 5.5), constrained_layout=True)
         low, high = np.nanmin(values), np.nanmax(values)
         if limit is not None:
