@@ -64,6 +64,40 @@ def _exp_nonpositive(x, pow2_neg):
 
 
 @cached_njit(fastmath={"contract"})
+def cosine_sum(t, amplitude, omega, phase, scratch):
+    """sum_m a_m cos(omega_m t + phi_m) over M terms (a gust series); scratch (>= M,).
+
+    The cosines are taken in one vectorised pass into scratch, then summed in eight
+    interleaved partial sums: a single running sum is one chain of dependent additions,
+    eight times slower."""
+    n = amplitude.shape[0]
+    for m in range(n):
+        _, scratch[m] = _sincos(omega[m] * t + phase[m])
+    return dot(amplitude, scratch, n)
+
+
+@njit(inline="always")
+def dot(a, b, n):
+    """sum_i a_i b_i over the first n, in eight interleaved partial sums (see cosine_sum)."""
+    s0 = s1 = s2 = s3 = s4 = s5 = s6 = s7 = 0.0
+    i = 0
+    while i + 8 <= n:
+        s0 += a[i] * b[i]
+        s1 += a[i + 1] * b[i + 1]
+        s2 += a[i + 2] * b[i + 2]
+        s3 += a[i + 3] * b[i + 3]
+        s4 += a[i + 4] * b[i + 4]
+        s5 += a[i + 5] * b[i + 5]
+        s6 += a[i + 6] * b[i + 6]
+        s7 += a[i + 7] * b[i + 7]
+        i += 8
+    while i < n:
+        s0 += a[i] * b[i]
+        i += 1
+    return ((s0 + s1) + (s2 + s3)) + ((s4 + s5) + (s6 + s7))
+
+
+@cached_njit(fastmath={"contract"})
 def elevation_kernel(x, y, t, amp, omega, kx, ky, phase, out):
     """zeta_i = sum_j a_j sin(omega_j t - kx_j x_i - ky_j y_i - eps_j), into out (N,)."""
     n = x.shape[0]
@@ -77,10 +111,15 @@ def elevation_kernel(x, y, t, amp, omega, kx, ky, phase, out):
             out[i] += a * s
 
 
+def kinematics_scratch(components: int, points: int) -> np.ndarray:
+    """The working space of kinematics_kernel for K components at N points."""
+    return np.empty((2 * components + 4, points))
+
+
 @cached_njit(fastmath={"contract"})
 def kinematics_kernel(
     points, t, amp, omega, kx, ky, k, phase, depth, wheeler, rho_g,
-    zeta, vel, acc, pres, sin_buf, cos_buf,
+    zeta, vel, acc, pres, scratch,
 ):
     """Surface elevation and particle kinematics at N points, summed over K components.
 
@@ -97,13 +136,15 @@ def kinematics_kernel(
     or below the seabed get zero kinematics.
 
     Shapes: points (N, 3); amp, omega, kx, ky, k, phase (K,); zeta, pres (N,);
-    vel, acc (3, N) (transpose for (N, 3)); sin_buf, cos_buf (K, N) scratch. depth = inf for deep water.
+    vel, acc (3, N) (transpose for (N, 3)); scratch (2 K + 4, N) (kinematics_scratch).
+    depth = inf for deep water.
     """
     n = points.shape[0]
     ncomp = amp.shape[0]
     pow2_neg = _POW2_NEG
-    x = np.empty(n)  # contiguous copies: the strided (N, 3) reads would block vectorising
-    y = np.empty(n)
+    sin_buf, cos_buf = scratch[:ncomp], scratch[ncomp:2 * ncomp]
+    x = scratch[2 * ncomp]  # contiguous copies: the strided (N, 3) reads would block vectorising
+    y = scratch[2 * ncomp + 1]
     for i in range(n):
         zeta[i] = 0.0
         x[i] = points[i, 0]
@@ -118,8 +159,8 @@ def kinematics_kernel(
             zeta[i] += a * s
 
     finite = math.isfinite(depth)
-    zeval = np.empty(n)
-    wet = np.empty(n)
+    zeval = scratch[2 * ncomp + 2]
+    wet = scratch[2 * ncomp + 3]
     for i in range(n):
         z = points[i, 2]
         inside = z <= zeta[i] and (not finite or z >= -depth)

@@ -245,7 +245,7 @@ class WaveField:
         scratch = self._scratch.get(n)
         if scratch is None:
             k = len(self.components)
-            scratch = (np.empty((k, n)), np.empty((k, n)))
+            scratch = _airy_kernels.kinematics_scratch(k, n)
             self._scratch = {n: scratch}
         zeta = np.empty(n)
         vel = np.empty((3, n))
@@ -255,7 +255,7 @@ class WaveField:
         a = self._amplitude(t)
         _airy_kernels.kinematics_kernel(
             pts, float(t), a, w, kx, ky, k, eps, self.depth, self.stretching == "wheeler",
-            self.rho * self.g, zeta, vel, acc, pres, scratch[0], scratch[1],
+            self.rho * self.g, zeta, vel, acc, pres, scratch,
         )
         return zeta, vel.T, acc.T, pres
 

@@ -7,10 +7,8 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from seamujoco._compiled import cached_njit, wrap_pi
-from seamujoco.environment._airy_kernels import _sincos
+from seamujoco.environment._airy_kernels import _sincos, cosine_sum, dot
 
 PARAMS = ("buoyancy", "cob_x", "cob_y", "cob_z", "b44", "b44q", "length",
           "wind_mean", "wind_direction", "rho_air", "wind_frontal", "wind_lateral",
@@ -18,6 +16,7 @@ PARAMS = ("buoyancy", "cob_x", "cob_y", "cob_z", "b44", "b44q", "length",
           "current_x", "current_y", "rho_water", "current_frontal", "current_lateral",
           "current_cx", "current_cy", "current_cn", "drift_mode")
 DRIFT_MODES = {"none": 0.0, "mean": 1.0, "slow": 2.0}
+WORKSPACE = 78  # vessel_step_kernel's own working space: J, A J (6, 6) and nu (6,)
 
 
 @cached_njit()
@@ -49,7 +48,8 @@ def _flow(rho, u, v, frontal, lateral, length, cx, cy, cn, table):
 
 @cached_njit(fastmath={"contract"})
 def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gust, wind_table,
-                      current_table, rad_c, rad_ad, rad_band, rad_bd, state, new_state, tau):
+                      current_table, rad_c, rad_ad, rad_band, rad_bd, state, new_state, tau,
+                      scratch):
     """tau (6,) in seakeeping axes about O; advances the radiation state (state -> new_state).
 
     pos (3,) world position of O; slow (3,) the slowly varying x, y, heading of O (the
@@ -59,24 +59,21 @@ def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gus
     coefficients (surge, sway, yaw) at each component's relative heading; gust (3, M) rows
     amplitude at the wind height, 2 pi f, phase; rad_band (n, 2) the columns
     [first, last + 1) of each row's non-zeros in rad_ad (block diagonal: a row of the
-    68-state barge holds 2 of 68).
+    68-state barge holds 2 of 68). scratch (>= M,) working space.
     """
     c, s = math.cos(slow[2]), math.sin(slow[2])
-    # rotation of the body relative to the seakeeping frame, R_rel = Rz(psi_s)^T R
-    rel = np.empty((3, 3))
-    for k in range(3):
-        rel[0, k] = c * rot[0, k] + s * rot[1, k]
-        rel[1, k] = -s * rot[0, k] + c * rot[1, k]
-        rel[2, k] = rot[2, k]
-    roll = math.atan2(rel[2, 1], rel[2, 2])
-    pitch = -math.asin(max(-1.0, min(1.0, rel[2, 0])))
-    th = np.zeros(6)
+    # roll and pitch of the body relative to the seakeeping frame, R_rel = Rz(psi_s)^T R
+    # (its third row is R's)
+    roll = math.atan2(rot[2, 1], rot[2, 2])
+    pitch = -math.asin(max(-1.0, min(1.0, rot[2, 0])))
+    th = tau  # the loads are summed in place
+    for j in range(6):
+        th[j] = 0.0
     mode = p[23]
     # wave drift (seamujoco.hydro.hull_loads): the mean sum a_i^2 D_i, or with the slow
     # drift Re(P conj(Q)), P = sum a_i D_i e^{i theta_i}, Q = sum a_j e^{i theta_j}
-    second = np.zeros(3)  # the drift load: surge, sway, yaw
-    pc = np.zeros(3)
-    ps = np.zeros(3)
+    second0 = second1 = second2 = 0.0  # the drift load: surge, sway, yaw
+    pc0 = pc1 = pc2 = ps0 = ps1 = ps2 = 0.0
     qc = 0.0
     qs = 0.0
     # first-order excitation: Im(sum a X e^{i(w t - k.x - eps)})
@@ -87,28 +84,31 @@ def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gus
         for j in range(6):
             th[j] += a * (xre[i, j] * sn + xim[i, j] * cs)
         if mode == 1.0:
-            for k in range(3):
-                second[k] += a * a * drift[i, k]
+            second0 += a * a * drift[i, 0]
+            second1 += a * a * drift[i, 1]
+            second2 += a * a * drift[i, 2]
         elif mode == 2.0:
             qc += a * cs
             qs += a * sn
-            for k in range(3):
-                pc[k] += a * drift[i, k] * cs
-                ps[k] += a * drift[i, k] * sn
+            pc0 += a * drift[i, 0] * cs
+            pc1 += a * drift[i, 1] * cs
+            pc2 += a * drift[i, 2] * cs
+            ps0 += a * drift[i, 0] * sn
+            ps1 += a * drift[i, 1] * sn
+            ps2 += a * drift[i, 2] * sn
     if mode == 2.0:
-        for k in range(3):
-            second[k] = pc[k] * qc + ps[k] * qs
-    th[0] += second[0]
-    th[1] += second[1]
-    th[5] += second[2]
+        second0 = pc0 * qc + ps0 * qs
+        second1 = pc1 * qc + ps1 * qs
+        second2 = pc2 * qc + ps2 * qs
+    th[0] += second0
+    th[1] += second1
+    th[5] += second2
     # waterplane stiffness about the calm waterline
     z = pos[2]
     for r, j in ((0, 2), (1, 3), (2, 4)):
         th[j] -= kwp[r, 0] * z + kwp[r, 1] * roll + kwp[r, 2] * pitch
     # wind and current relative to the hull, in seakeeping axes
-    speed = p[7]
-    for m in range(gust.shape[1]):
-        speed += gust[0, m] * math.cos(gust[1, m] * t + gust[2, m])
+    speed = p[7] + cosine_sum(t, gust[0], gust[1], gust[2], scratch)
     wx, wy = speed * math.cos(p[8]), speed * math.sin(p[8])
     fx, fy, mz = _flow(p[9], c * wx + s * wy - nu[0], -s * wx + c * wy - nu[1], p[10], p[11],
                        p[6], p[12], p[13], p[14], wind_table)
@@ -122,20 +122,16 @@ def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gus
     th[1] += fy
     th[5] += mz
     # buoyancy rho g V upwards at the body-fixed centre of buoyancy (lever R_rel r_B)
-    lx = rel[0, 0] * p[1] + rel[0, 1] * p[2] + rel[0, 2] * p[3]
-    ly = rel[1, 0] * p[1] + rel[1, 1] * p[2] + rel[1, 2] * p[3]
+    rx = rot[0, 0] * p[1] + rot[0, 1] * p[2] + rot[0, 2] * p[3]  # R r_B in world axes
+    ry = rot[1, 0] * p[1] + rot[1, 1] * p[2] + rot[1, 2] * p[3]
+    lx, ly = c * rx + s * ry, -s * rx + c * ry
     th[2] += p[0]
     th[3] += ly * p[0]
     th[4] -= lx * p[0]
-    for j in range(6):
-        tau[j] = th[j]
     # radiation memory, then the state update with this step's velocity
     n = state.shape[0]
     for j in range(6):
-        acc = 0.0
-        for k in range(n):
-            acc += rad_c[j, k] * state[k]
-        tau[j] -= acc
+        tau[j] -= dot(rad_c[j], state, n)
     for k in range(n):
         acc = 0.0
         for m in range(rad_band[k, 0], rad_band[k, 1]):
@@ -160,9 +156,15 @@ def seakeeping_jacobian(c, s, rot, j):
 
 
 @cached_njit()
-def add_added_mass(mass_matrix, m_index, m_rows, m_cols, added, j):
-    """M[index] += (J^T A J)[rows, cols]: the lower triangle of the free joint's block."""
-    aj = added @ j
+def add_added_mass(mass_matrix, m_index, m_rows, m_cols, added, j, aj):
+    """M[index] += (J^T A J)[rows, cols]: the lower triangle of the free joint's block;
+    aj (6, 6) working space (A J)."""
+    for r in range(6):
+        for q in range(6):
+            acc = 0.0
+            for k in range(6):
+                acc += added[r, k] * j[k, q]
+            aj[r, q] = acc
     for n in range(m_index.shape[0]):
         r, q = m_rows[n], m_cols[n]
         acc = 0.0
@@ -174,8 +176,8 @@ def add_added_mass(mass_matrix, m_index, m_rows, m_cols, added, j):
 @cached_njit(fastmath={"contract"})
 def vessel_step_kernel(t, gain, xpos, xmat, qvel, mass_matrix, m_index, m_rows, m_cols, added,
                        slow_stage, slow, p, kwp, waves, xre, xim, drift, gust, wind_table, current_table,
-                       rad_c, rad_ad, rad_band, rad_bd, state, new_state, tau, external,
-                       body_external, qfrc):
+                       rad_c, rad_ad, rad_band, rad_bd, state, new_state, tau, scratch,
+                       external, body_external, qfrc):
     """One vessel step between mj_step1 and mj_step2, on MuJoCo's arrays (no MuJoCo calls):
 
     1. advance the seakeeping frame through its two low-pass stages, gain = dt / T:
@@ -187,6 +189,7 @@ def vessel_step_kernel(t, gain, xpos, xmat, qvel, mass_matrix, m_index, m_rows, 
        moment body), external (6,) in world axes, body_external (6,) in the vessel's axes
        (thrusters: rotated with this step's attitude).
     The caller re-factorises M (mj_factorM). xmat (9,), qvel and qfrc (6,) are the free joint's.
+    scratch: working space, WORKSPACE more than hull_loads_kernel's.
     """
     rot = xmat.reshape(3, 3)
     heading = math.atan2(rot[1, 0], rot[0, 0])
@@ -197,12 +200,18 @@ def vessel_step_kernel(t, gain, xpos, xmat, qvel, mass_matrix, m_index, m_rows, 
     slow[1] += gain * (slow_stage[1] - slow[1])
     slow[2] += gain * wrap_pi(slow_stage[2] - slow[2])
     c, s = math.cos(slow[2]), math.sin(slow[2])
-    j = np.zeros((6, 6))
+    j = scratch[:36].reshape(6, 6)
     seakeeping_jacobian(c, s, rot, j)
-    add_added_mass(mass_matrix, m_index, m_rows, m_cols, added, j)
-    nu = j @ qvel
+    add_added_mass(mass_matrix, m_index, m_rows, m_cols, added, j, scratch[36:72].reshape(6, 6))
+    nu = scratch[72:WORKSPACE]
+    for r in range(6):
+        acc = 0.0
+        for k in range(6):
+            acc += j[r, k] * qvel[k]
+        nu[r] = acc
     hull_loads_kernel(t, xpos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gust, wind_table,
-                      current_table, rad_c, rad_ad, rad_band, rad_bd, state, new_state, tau)
+                      current_table, rad_c, rad_ad, rad_band, rad_bd, state, new_state, tau,
+                      scratch[WORKSPACE:])
     for k in range(state.shape[0]):
         state[k] = new_state[k]
     fx = c * tau[0] - s * tau[1] + external[0]

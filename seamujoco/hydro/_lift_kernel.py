@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from seamujoco._compiled import cached_njit
-from seamujoco.environment._airy_kernels import _sincos, kinematics_kernel
+from seamujoco.environment._airy_kernels import _sincos, dot, kinematics_kernel, kinematics_scratch
 from seamujoco.hydro.payload import (
     drag_force,
     splash_forces,
@@ -71,6 +71,8 @@ def _current(table, z0, dz, z):
 
 @cached_njit(inline="always")
 def _wind_speed(mean, amp, series, dz, z):
+    """The wind speed at height z (m): the mean and gust series of the two grid rows about
+    z, interpolated linearly."""
     if not z > 0.0:  # also NaN
         return 0.0
     n = mean.shape[0]
@@ -79,17 +81,28 @@ def _wind_speed(mean, amp, series, dz, z):
         s = n - 1.000001
     i = int(s)
     f = s - i
-    u = (1 - f) * mean[i] + f * mean[i + 1]
-    for m in range(series.shape[0]):
-        u += ((1 - f) * amp[i, m] + f * amp[i + 1, m]) * series[m]
-    return u
+    m = series.shape[0]
+    return ((1 - f) * (mean[i] + dot(amp[i], series, m))
+            + f * (mean[i + 1] + dot(amp[i + 1], series, m)))
+
+
+def lift_workspace(wire_links: int, components: int, gust_terms: int) -> tuple:
+    """The working arrays of lift_loads_kernel (its last argument), made once: the wire
+    links, the payload's centre of buoyancy and the hook as points (P, 3); the sea's
+    elevation (P,), velocity and acceleration (3, P), pressure (P,) and working space there;
+    the gust series (M,); the centre of buoyancy (3,); four vectors (4, 3) for the payload's
+    relative flow, its areas, its drag coefficients in air and its wave force."""
+    points = wire_links + 2
+    return (np.empty((points, 3)), np.empty(points), np.empty((3, points)),
+            np.empty((3, points)), np.empty(points), kinematics_scratch(components, points),
+            np.empty(gust_terms), np.empty(3), np.empty((4, 3)))
 
 
 @cached_njit(fastmath={"contract"})
 def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, hook, wire, xpos,
                       xmat, xipos, cvel, subtree_com, rootid, xfrc, mass_matrix, am_index, qpos,
                       qfrc_applied, axial, slide_qpos, slide_dof, top_links, body_mass,
-                      material_lag, top_weight, out):
+                      material_lag, top_weight, out, work):
     """Payload and wire loads into xfrc (nbody, 6), the payload's added mass into
     mass_matrix (MuJoCo's M, at the indices am_index (3,) of its translational diagonal), the
     winch's share of the wire segments' stretch rate (``wire_payout_kernel``); diagnostics into
@@ -105,7 +118,7 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     payload, hook: body ids; wire (N,) body ids of the links; the other arrays are MjData's /
     MjModel's
     (xpos, xipos (nbody, 3), xmat (nbody, 9), cvel (nbody, 6), subtree_com (nbody, 3),
-    rootid = body_rootid, qpos (nq,)).
+    rootid = body_rootid, qpos (nq,)); work: lift_workspace's arrays.
     """
     rho, rho_air, g = p[0], p[1], p[2]
     amp, omega, kx, ky, kw, phase = waves[0], waves[1], waves[2], waves[3], waves[4], waves[5]
@@ -121,16 +134,14 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
         sy -= amp[j] * ky[j] * c
 
     # ---- submerged part of the tilted box under that plane (exact clipping) --------------
+    points, zeta, vel, accw, pres, kinematics_work, series, centroid, vectors = work
     rot = xmat[payload].reshape(3, 3)
     size = p[5:8]
-    centroid = np.empty(3)
     volume, lowest = submerged_box(xpos[payload], rot, size, zeta0, sx, sy, centroid)
     fraction = min(volume / (size[0] * size[1] * size[2]), 1.0)
     px, py, pz = centroid[0], centroid[1], centroid[2]
 
     # ---- wave kinematics at the wire links and the payload's centre of buoyancy ----------
-    npts = n_wire + 2
-    points = np.empty((npts, 3))
     for i in range(n_wire):
         b = wire[i]
         points[i, 0], points[i, 1], points[i, 2] = xipos[b, 0], xipos[b, 1], xipos[b, 2]
@@ -138,39 +149,35 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     points[n_wire + 1, 0] = xpos[hook, 0]
     points[n_wire + 1, 1] = xpos[hook, 1]
     points[n_wire + 1, 2] = xpos[hook, 2]
-    zeta = np.empty(npts)
-    vel = np.empty((3, npts))
-    accw = np.empty((3, npts))
-    pres = np.empty(npts)
     kinematics_kernel(points, t, amp, omega, kx, ky, kw, phase, p[3], p[4] > 0.5, rho * g,
-                      zeta, vel, accw, pres, np.empty((amp.shape[0], npts)),
-                      np.empty((amp.shape[0], npts)))
-    series = np.empty(gust.shape[1])
+                      zeta, vel, accw, pres, kinematics_work)
     for m in range(gust.shape[1]):
         _, series[m] = _sincos(gust[0, m] * t + gust[1, m])
     wcos, wsin = p[20], p[21]
     z0, dzc, dzw = p[23], p[24], p[25]
 
     # ---- payload -------------------------------------------------------------------------
-    v = np.empty(3)
-    v[0], v[1], v[2] = _point_velocity(cvel, subtree_com, rootid, payload, px, py, pz)
-    areas = np.array([size[1] * size[2], size[0] * size[2], size[0] * size[1]])
-    u = np.empty(3)
-    wave = np.zeros(3)
+    vx, vy, vz = _point_velocity(cvel, subtree_com, rootid, payload, px, py, pz)
+    relative, areas, air_drag = vectors[0], vectors[1], vectors[2]
+    areas[0], areas[1], areas[2] = size[1] * size[2], size[0] * size[2], size[0] * size[1]
+    wave = vectors[3]
+    wave[:] = 0.0
     buoy = slam = exit_force = 0.0
     if volume > 0.0:
-        u[0], u[1] = _current(current, z0, dzc, pz)
-        for i in range(3):
-            u[i] = (u[i] if i < 2 else 0.0) + vel[i, n_wire]
+        ucx, ucy = _current(current, z0, dzc, pz)
+        relative[0] = ucx + vel[0, n_wire] - vx
+        relative[1] = ucy + vel[1, n_wire] - vy
+        relative[2] = vel[2, n_wire] - vz
         buoy = rho * g * volume
-        wave = wave_inertia_force(rho, p[11], volume, accw[:, n_wire].copy())
-        slam, exit_force = splash_forces(rho, p[12], p[13], areas[2], u[2] - v[2], lowest, p[14])
+        wave[:] = wave_inertia_force(rho, p[11], volume, accw[:, n_wire])
+        slam, exit_force = splash_forces(rho, p[12], p[13], areas[2], relative[2], lowest, p[14])
         wet = wetted_projected_areas(xpos[payload], rot, size, zeta0, sx, sy)
-        drag = drag_force(rho, p[8:11], wet, 1.0, u - v, rot)
+        drag = drag_force(rho, p[8:11], wet, 1.0, relative, rot)
     else:
         speed = _wind_speed(wind_mean, gust_amp, series, dzw, cz)
-        u[0], u[1], u[2] = speed * wcos, speed * wsin, 0.0
-        drag = drag_force(rho_air, np.full(3, p[15]), areas, 1.0, u - v, rot)
+        relative[0], relative[1], relative[2] = speed * wcos - vx, speed * wsin - vy, -vz
+        air_drag[:] = p[15]
+        drag = drag_force(rho_air, air_drag, areas, 1.0, relative, rot)
     xfrc[payload, 0] = drag[0] + wave[0]
     xfrc[payload, 1] = drag[1] + wave[1]
     xfrc[payload, 2] = drag[2] + wave[2] + buoy + slam + exit_force

@@ -162,6 +162,8 @@ class HullLoads:
         self._xim = np.zeros((len(wv), 6))
         self._drift = np.zeros((len(wv), 3))
         self._tau = np.zeros(6)
+        # the kernels' working space: the step kernel's own, then the gust cosines
+        self._scratch = np.zeros(_hull_kernel.WORKSPACE + self.gust.shape[1])
         self.dt = float(dt)
         # the seakeeping frame: O's filtered (x, y, heading), from the initial position
         x0, y0 = spec.initial_position_m
@@ -202,7 +204,7 @@ class HullLoads:
         rad = self.radiation
         return (self.params, self.k_wp, self.waves, self._xre, self._xim, self._drift, self.gust,
                 self.wind_table, self.current_table, rad.c, rad.ad, rad.band, rad.bd,
-                self.radiation_state, self._next_state, self._tau)
+                self.radiation_state, self._next_state, self._tau, self._scratch)
 
     def generalised_force(self, t: float, position: np.ndarray, rotation: np.ndarray,
                           velocity: np.ndarray) -> np.ndarray:

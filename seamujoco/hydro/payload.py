@@ -192,14 +192,21 @@ def wetted_projected_areas(centre, rotation, size, zeta0, slope_x, slope_y):
     In body coordinates q the surface is g(q) = g0 + w . q = 0, wet where g < 0, with
     g0 = c_z - zeta0 and w = R^T (-s_x, -s_y, 1)."""
     half = 0.5 * size
-    w = rotation.T @ np.array([-slope_x, -slope_y, 1.0])
+    w = np.empty(3)
+    for axis in range(3):
+        w[axis] = -slope_x * rotation[0, axis] - slope_y * rotation[1, axis] + rotation[2, axis]
     g0 = centre[2] - zeta0
     corners = np.empty((8, 3))
     level = np.empty(8)
+    wet_corners = 0
     for n in range(8):
         for axis in range(3):
             corners[n, axis] = half[axis] if (n >> (2 - axis)) & 1 else -half[axis]
         level[n] = g0 + w[0] * corners[n, 0] + w[1] * corners[n, 1] + w[2] * corners[n, 2]
+        if level[n] < 0.0:
+            wet_corners += 1
+    if wet_corners == 8:  # all under: the faces themselves
+        return np.array([size[1] * size[2], size[0] * size[2], size[0] * size[1]])
     points = np.empty((20, 3))
     count = 0
     for n in range(8):
@@ -230,9 +237,15 @@ def drag_force(rho, coefficients, areas, fraction, relative_velocity, rotation):
 
     coefficients, areas (3,): C_d and projected area (m^2) across each body axis;
     relative_velocity (3,) world (fluid minus body), m/s; rotation (3, 3) body to world."""
-    vb = rotation.T @ relative_velocity
-    fb = 0.5 * rho * coefficients * areas * fraction * np.abs(vb) * vb
-    return rotation @ fb
+    fb = np.empty(3)
+    for i in range(3):
+        vb = (rotation[0, i] * relative_velocity[0] + rotation[1, i] * relative_velocity[1]
+              + rotation[2, i] * relative_velocity[2])
+        fb[i] = 0.5 * rho * coefficients[i] * areas[i] * fraction * abs(vb) * vb
+    out = np.empty(3)
+    for i in range(3):
+        out[i] = rotation[i, 0] * fb[0] + rotation[i, 1] * fb[1] + rotation[i, 2] * fb[2]
+    return out
 
 
 @cached_njit()

@@ -93,6 +93,37 @@ def extremes_kernel(state, tension, s0, s1, s2, s3, slam, leave, fraction, dt, t
         state[SPLASH_TIME] += dt
 
 
+@cached_njit()
+def clear_kernel(geom_xpos, geom_xmat, geom_aabb, box, corners, colliders, clearance):
+    """Whether the box geom ``box`` (its corners (8, 3) in its own frame) lies at least
+    ``clearance`` (m) from each geom of ``colliders`` along one of that geom's axes: a
+    separating axis of the geom's bounding box (geom_aabb: centre offset and half sizes in
+    its frame) and the corners, a sufficient test of no contact."""
+    rot_b = geom_xmat[box]
+    for n in range(colliders.shape[0]):
+        g = colliders[n]
+        rot = geom_xmat[g]
+        lo0 = lo1 = lo2 = math.inf
+        hi0 = hi1 = hi2 = -math.inf
+        for c in range(8):
+            x, y, z = corners[c, 0], corners[c, 1], corners[c, 2]
+            # the corner in the world, then in the geom's frame less its box centre
+            wx = geom_xpos[box, 0] + rot_b[0] * x + rot_b[1] * y + rot_b[2] * z - geom_xpos[g, 0]
+            wy = geom_xpos[box, 1] + rot_b[3] * x + rot_b[4] * y + rot_b[5] * z - geom_xpos[g, 1]
+            wz = geom_xpos[box, 2] + rot_b[6] * x + rot_b[7] * y + rot_b[8] * z - geom_xpos[g, 2]
+            l0 = rot[0] * wx + rot[3] * wy + rot[6] * wz - geom_aabb[g, 0]
+            l1 = rot[1] * wx + rot[4] * wy + rot[7] * wz - geom_aabb[g, 1]
+            l2 = rot[2] * wx + rot[5] * wy + rot[8] * wz - geom_aabb[g, 2]
+            lo0, lo1, lo2 = min(lo0, l0), min(lo1, l1), min(lo2, l2)
+            hi0, hi1, hi2 = max(hi0, l0), max(hi1, l1), max(hi2, l2)
+        gap = max(lo0 - geom_aabb[g, 3], -geom_aabb[g, 3] - hi0,
+                  lo1 - geom_aabb[g, 4], -geom_aabb[g, 4] - hi1,
+                  lo2 - geom_aabb[g, 5], -geom_aabb[g, 5] - hi2)
+        if not gap >= clearance:  # also NaN
+            return False
+    return True
+
+
 @intrinsic
 def _call(typingctx, function, model, data):
     """void function(const mjModel*, mjData*), the three given as integer addresses."""
@@ -135,8 +166,9 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
     up. thrusters: (on, force, command, decay, load, body_external) for
     thruster_step_kernel. winch: (speed, length (1,), params, segment index, links, max
     length, min length, travel (1,), winch_kernel's arguments): at a nonzero speed each step
-    pays out speed * dt (stopping before a step that would pass a length limit) and adds it
-    to the schedule's travel. lift: (params, payout index, payout-rate index, last payout
+    pays out speed * dt (stopping before a step that would pass a length limit) and, after
+    the first (which the operator has counted before the call), adds it to the schedule's
+    travel. lift: (params, payout index, payout-rate index, last payout
     (1,), lift_loads_kernel's arguments). checks: (qacc, qvel): a non-finite acceleration
     stops before the step counts (NON_FINITE); a state with every velocity exactly zero
     stops once the step is taken, before its extremes and uncounted (AT_REST: MuJoCo resets
@@ -160,7 +192,8 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
             paid = length[0] + speed * dt
             if (speed > 0.0 and paid > longest) or (speed < 0.0 and paid < shortest):
                 return i, WINCH_LIMIT, t
-        travel[0] += speed * dt
+        if i > 0:  # the first step's travel the operator (LiftOperator.update) has counted
+            travel[0] += speed * dt
         if on:
             thruster_step_kernel(force, command, decay, load, body_external)
         if speed != 0.0:

@@ -60,7 +60,8 @@ class AddedMassInjector:
         j = np.zeros((6, 6))
         seakeeping_jacobian(math.cos(heading), math.sin(heading),
                             data.xmat[self.body_id].reshape(3, 3), j)
-        add_added_mass(data.M, self.index, self.rows, self.cols, self.added_mass, j)
+        add_added_mass(data.M, self.index, self.rows, self.cols, self.added_mass, j,
+                       np.empty((6, 6)))
 
     def apply(self, model: mujoco.MjModel, data: mujoco.MjData, heading: float) -> None:
         """``add`` and re-factorise M (the vessel simulation does this inside its compiled

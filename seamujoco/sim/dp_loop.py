@@ -103,16 +103,24 @@ class DPSimulation:
                 self._direct = out
 
     def step(self, k: int) -> None:
-        sim = self.sim
-        dt = sim.model.opt.timestep
+        """Physics step ``k``: the controller where it is a control instant, then the plant."""
         self.observe(k)
+        self.step_plant()
+
+    def step_plant(self) -> None:
+        """One physics step of the thrusters (or the direct load) and the vessel."""
+        sim = self.sim
         if self.thrusters is not None:
-            self.thrusters.step(dt, sim.body_external)
+            self.thrusters.step(sim.model.opt.timestep, sim.body_external)
         else:
-            force_b, moment_b = direct_body_load(self._direct)
-            sim.body_external[:3] = force_b
-            sim.body_external[3:] = moment_b
+            self.apply_direct()
         sim.step()
+
+    def apply_direct(self) -> None:
+        """With no thrusters: the commanded load on the vessel, held until the next command."""
+        force_b, moment_b = direct_body_load(self._direct)
+        self.sim.body_external[:3] = force_b
+        self.sim.body_external[3:] = moment_b
 
     def run(self, duration: float) -> None:
         dt = self.sim.model.opt.timestep

@@ -123,7 +123,9 @@ class LiftLoads:
             h.payload, h.hook, h.wire_ids, d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com,
             self.rootid, d.xfrc_applied, d.M, self.am_index, d.qpos, d.qfrc_applied,
             self.axial, h.slide_qpos, h.slide_dofs, h.top_links, model.body_mass,
-            h.material_lag, h.top_weight, self.out)
+            h.material_lag, h.top_weight, self.out,
+            _lift_kernel.lift_workspace(h.wire_ids.shape[0], self.waves.shape[1],
+                                        self.gust.shape[1]))
         self._limit_arguments = (self.axial, h.slide_inverse_weight, model.opt.timestep,
                                  h.slide_joints, model.jnt_solref, model.jnt_solimp)
         self._winch_arguments = (lift.wire_length_arguments(model, data, h, params),

@@ -414,10 +414,11 @@ class _CompiledSteps:
         m, d, lift_loads, hull = sim.model, sim.data, sim.lift, sim.loads
         h = lift_loads.h
         self.box = box
-        self.colliders = [g for g in range(m.ngeom) if g != box
-                          and m.geom_bodyid[g] != m.geom_bodyid[box]
-                          and (m.geom_contype[g] & m.geom_conaffinity[box]
-                               or m.geom_conaffinity[g] & m.geom_contype[box])]
+        self.colliders = np.array([g for g in range(m.ngeom) if g != box
+                                   and m.geom_bodyid[g] != m.geom_bodyid[box]
+                                   and (m.geom_contype[g] & m.geom_conaffinity[box]
+                                        or m.geom_conaffinity[g] & m.geom_contype[box])],
+                                  dtype=np.int64)
         half = m.geom_size[box]
         self.corners = np.array([[sx * half[0], sy * half[1], sz * half[2]]
                                  for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
@@ -444,19 +445,11 @@ class _CompiledSteps:
                 and sim.data.ncon == 0 and self._clear())
 
     def _clear(self) -> bool:
-        """The payload's box at least CLEARANCE from every geom it collides with, along one
-        of that geom's axes (a separating axis of the geom's bounding box and the payload's
-        corners: a sufficient test)."""
+        """The payload's box at least CLEARANCE from every geom it collides with
+        (_stepping.clear_kernel)."""
         m, d = self.sim.model, self.sim.data
-        corners = d.geom_xpos[self.box] + self.corners @ d.geom_xmat[self.box].reshape(3, 3).T
-        for g in self.colliders:
-            rot = d.geom_xmat[g].reshape(3, 3)
-            local = (corners - d.geom_xpos[g]) @ rot - m.geom_aabb[g, :3]
-            half = m.geom_aabb[g, 3:]
-            gap = np.maximum(local.min(axis=0) - half, -half - local.max(axis=0))
-            if gap.max() < self.CLEARANCE:
-                return False
-        return True
+        return _stepping.clear_kernel(d.geom_xpos, d.geom_xmat, m.geom_aabb, self.box,
+                                      self.corners, self.colliders, self.CLEARANCE)
 
     def advance(self, n: int) -> tuple[int, int, float]:
         """Up to n steps (advance_kernel); returns (steps counted, why it stopped, time)."""
@@ -556,8 +549,42 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
                 failure = {"signal": stop["signal"], "time_s": d.time}
                 break
             driver.update()
+            dp.observe(k)  # at a control instant: measure and command
+            if fast is not None and fast.ready():
+                # the steps up to the next control instant or record, in one compiled call
+                n = min(dp.steps_per_control - k % dp.steps_per_control,
+                        record_every - k % record_every, total - k)
+                if dp.thrusters is None:
+                    dp.apply_direct()
+                ran, why, after = fast.advance(n)
+                k += ran
+                # as in the Python steps, a step counts once its record (where one is due)
+                # passed
+                done = k - 1 if why == _stepping.DONE else k
+                if why == _stepping.NON_FINITE:
+                    status, failure = "unstable", _divergence(m, d, after + dt, log,
+                                                             step_start=after)
+                    break
+                if why in (_stepping.HEADING, _stepping.WINCH_LIMIT):
+                    if ran:
+                        continue  # the next step needs Python: the next pass takes it
+                    # this very step needs Python (a heading update, a winch limit): below
+                else:
+                    if why == _stepping.AT_REST:  # taken, not yet counted: a reset, or at rest
+                        if d.time < after - 0.5 * dt:
+                            status, failure = "unstable", _divergence(m, d, after, log,
+                                                                     step_start=after - dt)
+                            break
+                        after_step(d.time)
+                        k += 1
+                    failure = record_after(k - 1)
+                    if failure is not None:
+                        status = "unstable"
+                        break
+                    done = k
+                    continue
             started = d.time
-            dp.step(k)
+            dp.step_plant()
             # MuJoCo resets a non-finite state (time back to 0) and warns; a non-finite
             # acceleration is caught here before it reaches the state
             now = d.time
@@ -573,34 +600,6 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
             done = k = k + 1
             if driver.stop:
                 break
-            if fast is None or not fast.ready():
-                continue
-            # the steps up to the next control instant or record, in one compiled call
-            n = min(-k % dp.steps_per_control, (-(k + 1)) % record_every + 1, total - k)
-            if n <= 0:
-                continue
-            ran, why, after = fast.advance(n)
-            k += ran
-            # as in the Python steps, a step counts once its record (where one is due) passed
-            done = k - 1 if why == _stepping.DONE else k
-            if why == _stepping.NON_FINITE:
-                status, failure = "unstable", _divergence(m, d, after + dt, log,
-                                                         step_start=after)
-                break
-            if why == _stepping.AT_REST:  # taken but not yet counted: a reset, or at rest
-                if d.time < after - 0.5 * dt:
-                    status, failure = "unstable", _divergence(m, d, after, log,
-                                                             step_start=after - dt)
-                    break
-                after_step(d.time)
-                k += 1
-            elif why != _stepping.DONE:
-                continue  # the next step needs Python (a heading update, a winch limit)
-            failure = record_after(k - 1)
-            if failure is not None:
-                status = "unstable"
-                break
-            done = k
         if failure is None and (_was_reset(d) or not (math.isfinite(d.qpos.sum())
                                                       and math.isfinite(d.qvel.sum()))):
             status, failure = "unstable", _divergence(m, d, d.time, log)
