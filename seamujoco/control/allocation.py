@@ -21,6 +21,24 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize
 
+from seamujoco._compiled import cached_njit
+
+
+@cached_njit()
+def within_limits_kernel(f, f_prev, dt, first, second, azimuth, max_squared, margin_scale,
+                         rates):
+    """Whether the forces f (n_f,) keep every thruster within its magnitude (its margin,
+    ThrustAllocator._magnitude_margins, >= -1e-9) and every component within its rate of
+    change from f_prev over dt (to 1e-9 N)."""
+    for i in range(first.shape[0]):
+        margin = max_squared[i] - f[first[i]] ** 2 - (f[second[i]] ** 2 if azimuth[i] else 0.0)
+        if not margin / margin_scale >= -1e-9:
+            return False
+    for j in range(f.shape[0]):
+        if not abs(f[j] - f_prev[j]) <= rates[j] * dt + 1e-9:
+            return False
+    return True
+
 
 @dataclass(frozen=True)
 class Thruster:
@@ -68,8 +86,8 @@ class ThrustAllocator:
         self._rates = np.array([thrusters[i].rate for i in self.owner])
 
     def _within_limits(self, f, f_prev, dt) -> bool:
-        return bool(np.all(self._magnitude_margins(f) >= -1e-9)
-                    and np.all(np.abs(f - f_prev) <= self._rate_steps(dt) + 1e-9))
+        return within_limits_kernel(f, f_prev, dt, self._first, self._second, self._azimuth,
+                                    self._max_squared, self._margin_scale, self._rates)
 
     def _rate_steps(self, dt):
         return self._rates * dt

@@ -460,8 +460,8 @@ class _CompiledSteps:
         self.x_heading[0] = sim.loads._x_heading
         plant = self.dp.thrusters  # its command is a new array at each control instant
         thrusters = (self._no_thrusters if plant is None else
-                     (True, plant.force, plant.command, plant._decay[1], plant._load,
-                      sim.body_external))
+                     (True, plant.force, plant.command, plant.decay(m.opt.timestep),
+                      plant._load, sim.body_external))
         winch = (sim.payout_speed, self.length, lift_loads.params, lift_loads._segment,
                  lift_loads.p.segments, driver.max_length, driver.min_length, self.travel,
                  lift_loads._winch_arguments)

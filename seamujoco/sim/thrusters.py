@@ -54,12 +54,16 @@ class ThrusterPlant:
         self._load = np.hstack([self.direction, self.arm])  # (n, 6): force, moment per newton
         self._decay = (None, None)
 
+    def decay(self, dt: float) -> np.ndarray:
+        """exp(-dt / T) per force component, for steps of dt s."""
+        if self._decay[0] != dt:
+            self._decay = (dt, np.exp(-dt / self.time_constant))
+        return self._decay[1]
+
     def step(self, dt: float, out: np.ndarray) -> None:
         """One physics step of dt s; the delivered load (force and moment about O, vessel
         frame, z up) into out (6,)."""
-        if self._decay[0] != dt:
-            self._decay = (dt, np.exp(-dt / self.time_constant))
-        thruster_step_kernel(self.force, self.command, self._decay[1], self._load, out)
+        thruster_step_kernel(self.force, self.command, self.decay(dt), self._load, out)
 
 
 def direct_body_load(tau_frd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
