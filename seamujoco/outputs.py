@@ -29,6 +29,9 @@ class Recorder:
         self.hook_start_z = None  # the hook's height at the first row, m
         self.lengths: list[float] = []
         self.static_tension = sim.lift.p.hanging_mass * -sim.model.opt.gravity[2]
+        m = sim.model
+        self._servo_qpos = np.array([m.jnt_qposadr[m.actuator_trnid[i, 0]]
+                                     for i in operator.servo])
 
     def record(self) -> str | None:
         """Append a row to each table, or, when a value is not finite, nothing: then the
@@ -54,17 +57,15 @@ class Recorder:
         sim = self.sim
         d, ld = sim.data, sim.lift
         ch = ld.channels()  # its mj_kinematics brings the sites to the state after the step
-        cog = d.site_xpos[sim.handles.sites["vessel_cog"]]
+        cog = d.site_xpos[sim.handles.sites["vessel_cog"]].tolist()
         roll, pitch, yaw = rotation_to_roll_pitch_yaw(sim.rotation())
-        north, east, heading = pose_world_to_ned(*sim.position()[:2], yaw)
+        north, east, heading = pose_world_to_ned(*sim.position()[:2], yaw).tolist()
         vessel = {
-            "cog_x_m": float(cog[0]), "cog_y_m": float(cog[1]), "cog_z_m": float(cog[2]),
+            "cog_x_m": cog[0], "cog_y_m": cog[1], "cog_z_m": cog[2],
             "roll_deg": math.degrees(roll), "pitch_deg": math.degrees(pitch),
             "yaw_deg": math.degrees(yaw), "north_m": north, "east_m": east,
             "heading_deg": math.degrees(heading)}
-        m = sim.model
-        slew, luff = (float(d.qpos[m.jnt_qposadr[m.actuator_trnid[i, 0]]])
-                      for i in self.operator.servo)
+        slew, luff = d.qpos[self._servo_qpos].tolist()
         hook_z = float(d.xpos[ld.h.hook][2])
         if self.hook_start_z is None:
             self.hook_start_z = hook_z
@@ -245,7 +246,7 @@ def _cells(values, digits: int) -> list[str]:
         numbers = np.asarray(values, float)
     except (TypeError, ValueError):
         return [_quoted(str(v)) for v in values]
-    return [f"{v:.{digits}g}" for v in numbers]
+    return [f"{v:.{digits}g}" for v in numbers.tolist()]  # Python floats: 3x faster
 
 
 def _quoted(text: str) -> str:

@@ -181,6 +181,76 @@ def _attr(v):
     return v
 
 
+def _netcdf_variables(path) -> tuple[dict, dict]:
+    """A NetCDF-3 file's variables {name: (dims, array)} and attributes, read directly with
+    scipy (xarray, on each run, costs a second of imports: its duck-array survey imports dask),
+    character arrays (its text) as text along their first dimension."""
+    from scipy.io import netcdf_file
+
+    with netcdf_file(path, "r", mmap=False) as f:
+        variables = {}
+        for name, v in f.variables.items():
+            dims, data = tuple(v.dimensions), np.array(v.data)
+            if data.dtype.kind == "S" and data.ndim == 2:  # (n, string length) characters
+                text = [b"".join(row).decode("ascii").rstrip("\0") for row in data]
+                dims, data = dims[:1], np.array(text)
+            elif data.dtype.kind == "f":
+                data = data.astype(float)  # the file's big-endian to native
+            variables[name] = (dims, data)
+        attrs = {k: _attribute(v) for k, v in f._attributes.items()}
+    return variables, attrs
+
+
+def _attribute(value):
+    """A NetCDF attribute as xarray gives it: text as str, a single number as a scalar."""
+    if isinstance(value, bytes):
+        return value.decode()
+    value = np.asarray(value)
+    return value.reshape(())[()] if value.size == 1 else value
+
+
+def _dataset_variables(ds) -> dict:
+    """An xarray dataset's variables {name: (dims, array)}, text coordinates as text."""
+    out = {}
+    for name, v in ds.variables.items():
+        values = v.values
+        if values.dtype.kind == "S":
+            values = np.char.decode(values, "ascii")
+        out[name] = (tuple(v.dims), values)
+    return out
+
+
+def _complex_merged(variables: dict) -> dict:
+    """The variables stored as real and imaginary parts (along a "complex" dimension, re and
+    im: NetCDF has no complex type) as complex ones."""
+    if "complex" not in variables:
+        return variables
+    parts = [str(part) for part in variables["complex"][1]]
+    re, im = parts.index("re"), parts.index("im")
+    out = {}
+    for name, (dims, values) in variables.items():
+        if name == "complex":
+            continue
+        if "complex" in dims:
+            axis = dims.index("complex")
+            values = (np.take(values, re, axis=axis) + 1j * np.take(values, im, axis=axis))
+            dims = dims[:axis] + dims[axis + 1:]
+        out[name] = (dims, values)
+    return out
+
+
+def _arranged(variables: dict, name: str, order: tuple, select: dict) -> np.ndarray:
+    """Variable ``name`` with its dimensions in ``order``, each dimension in ``select``
+    ({dim: labels}) taken at those labels of its coordinate."""
+    dims, values = variables[name]
+    for dim, labels in select.items():
+        if dim in dims:
+            have = [str(label) for label in variables[dim][1]]
+            values = np.take(values, [have.index(label) for label in labels],
+                             axis=dims.index(dim))
+    return np.transpose(values, [dims.index(d) for d in order])
+
+
 @dataclass(frozen=True, eq=False)
 class HydroDatabase:
     """Frequency-domain coefficients of the hull (see the module conventions).
@@ -210,42 +280,45 @@ class HydroDatabase:
     @classmethod
     def from_dataset(cls, ds, attrs: dict | None = None) -> HydroDatabase:
         """From Capytaine's dataset (complex values merged or split)."""
-        from capytaine.io.xarray import merge_complex_values
+        return cls.from_variables(_dataset_variables(ds),
+                                  dict(attrs if attrs is not None else ds.attrs))
 
-        for name in list(ds.coords):
-            if ds.coords[name].dtype.kind == "S":  # NetCDF3 stores strings as bytes
-                ds.coords[name] = ds.coords[name].astype(str)
-        ds = merge_complex_values(ds)
-        ds = ds.sel(radiating_dof=list(DOFS), influenced_dof=list(DOFS))
-        finite = np.isfinite(ds.omega.values)
-        a = ds.added_mass.transpose("omega", "influenced_dof", "radiating_dof").values
-        b = ds.radiation_damping.transpose("omega", "influenced_dof", "radiating_dof").values
-        exc = ds.excitation_force.transpose("omega", "wave_direction", "influenced_dof").values
-        fk = ds.Froude_Krylov_force.transpose("omega", "wave_direction", "influenced_dof").values
-        depth = float(np.asarray(ds.water_depth).ravel()[0])
+    @classmethod
+    def from_variables(cls, variables: dict, attrs: dict) -> HydroDatabase:
+        """From the variables {name: (dims, array)} of Capytaine's dataset."""
+        v = _complex_merged(variables)
+        dofs = {"radiating_dof": DOFS, "influenced_dof": DOFS, "drift_dof": DRIFT_DOFS}
+        omega = np.asarray(v["omega"][1], float)
+        finite = np.isfinite(omega)
+        a = _arranged(v, "added_mass", ("omega", "influenced_dof", "radiating_dof"), dofs)
+        b = _arranged(v, "radiation_damping", ("omega", "influenced_dof", "radiating_dof"),
+                      dofs)
+        exc = _arranged(v, "excitation_force", ("omega", "wave_direction", "influenced_dof"),
+                        dofs)
+        fk = _arranged(v, "Froude_Krylov_force", ("omega", "wave_direction", "influenced_dof"),
+                       dofs)
         drift = None
-        if "drift_force" in ds:
-            drift = ds.drift_force.sel(drift_dof=list(DRIFT_DOFS)).transpose(
-                "omega", "wave_direction", "drift_dof").values[finite]
+        if "drift_force" in v:
+            drift = _arranged(v, "drift_force", ("omega", "wave_direction", "drift_dof"),
+                              dofs)[finite]
+        scalar = {name: float(np.asarray(v[name][1]).ravel()[0])
+                  for name in ("rho", "g", "water_depth")}
         return cls(
-            omega=ds.omega.values[finite], heading=np.asarray(ds.wave_direction.values, float),
+            omega=omega[finite], heading=np.asarray(v["wave_direction"][1], float),
             added_mass=a[finite], damping=b[finite], added_mass_inf=a[~finite][0],
             excitation=np.conj(exc[finite]), froude_krylov=np.conj(fk[finite]),
-            hydrostatic_stiffness=ds.hydrostatic_stiffness.values,
-            rho=float(np.asarray(ds.rho).ravel()[0]), g=float(np.asarray(ds.g).ravel()[0]),
-            water_depth=depth, attrs=dict(attrs if attrs is not None else ds.attrs),
+            hydrostatic_stiffness=_arranged(v, "hydrostatic_stiffness",
+                                            ("influenced_dof", "radiating_dof"), dofs),
+            rho=scalar["rho"], g=scalar["g"], water_depth=scalar["water_depth"], attrs=attrs,
             drift=drift,
         )
 
     @classmethod
     def load(cls, path: str | Path) -> HydroDatabase:
-        import xarray as xr
-
-        with xr.open_dataset(path, engine="scipy") as ds:
-            ds.load()
-            if ds.attrs.get("seamujoco_format") != FORMAT:
-                raise ValueError(f"{path}: not a seamujoco hydrodynamic database")
-            return cls.from_dataset(ds, dict(ds.attrs))
+        variables, attrs = _netcdf_variables(path)
+        if attrs.get("seamujoco_format") != FORMAT:
+            raise ValueError(f"{path}: not a seamujoco hydrodynamic database")
+        return cls.from_variables(variables, attrs)
 
     def excitation_coefficients(self, omega: np.ndarray, heading: np.ndarray) -> np.ndarray:
         """Complex X (K, 6) for components of frequency omega (K,) rad/s arriving at relative
