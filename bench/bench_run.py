@@ -1,66 +1,122 @@
-"""The paper's 1200 s lowering case end to end (issue 6's benchmark).
+"""The paper's 1200 s lowering case end to end (issues 6 and 18).
 
     .venv/bin/python bench/bench_run.py [SCENARIO]
 
-Prints the CPU seconds of the whole run (the paper needed 1006 CPU-s; target <= 40, goal
-<= 12), simulated seconds per CPU second, the same run with every step in Python (``run(...,
-compiled=False)``, the baseline of the compiled stepping), and, measured afterwards in the
-same process on the same model, a full step (hull, lift and DP loads) against a bare MuJoCo
-step (from the same state each time, the restoring of it subtracted).
+Prints, each beside its baseline from the same process and the yardstick:
+- the CPU seconds of the whole command, ``seamujoco run SCENARIO --out DIR --no-plots`` in a
+  fresh process as a user runs it (imports, model build and outputs included; the paper
+  needed 1006 CPU-s; issue 18: <= 12 at yardstick 13.5 us, bar 25);
+- the same run in this process: the stepping alone, simulated seconds per CPU second, and
+  the run with every step in Python (``run(..., compiled=False)``, the same outputs);
+- the full step: the CPU time of the run's compiled calls per step they took (hull, lift
+  and DP loads, thrusters, winch, extremes and MuJoCo's step), against a bare ``mj_step`` of
+  the same model from the run's own states (in the air, in the splash zone, submerged),
+  measured afterwards in the same process (issue 18: <= 1.2 x, bar 1.4).
 """
 
 from __future__ import annotations
 
+import resource
+import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 import mujoco
+import numpy as np
 import yardstick
-from _timing import step_from_state_us
+from _timing import best_us
 
-from seamujoco import Environment, load_scenario
-from seamujoco.hydro.vessel import vessel_data
-from seamujoco.sim.runner import lift_parameters, payload_coefficients, run
-from seamujoco.sim.vessel_sim import VesselSimulation
+from seamujoco import load_scenario
+from seamujoco.sim import runner
 
 ROOT = Path(__file__).resolve().parents[1]
+STATE_TIMES = (5.0, 60.0, 600.0)  # s: payload in the air, in the splash zone, submerged
+
+
+def whole_command_cpu(path: Path) -> float:
+    """CPU seconds (user + system) of ``seamujoco run PATH --no-plots`` in a new process."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    with tempfile.TemporaryDirectory() as out:
+        subprocess.run([sys.executable, "-m", "seamujoco", "run", str(path), "--out", out,
+                        "--no-plots"], check=True, capture_output=True, cwd=ROOT)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def compiled_run(sc):
+    """run(sc) with its compiled calls timed: (result, CPU s in them, steps they took, the
+    MuJoCo model and the run's states at STATE_TIMES)."""
+    timed = {"cpu": 0.0, "steps": 0, "states": [], "model": None}
+    advance = runner._CompiledSteps.advance
+    kind = mujoco.mjtState.mjSTATE_INTEGRATION
+
+    def timed_advance(self, n):
+        m, d = self.sim.model, self.sim.data
+        wanted = STATE_TIMES[len(timed["states"]):]
+        if wanted and d.time >= wanted[0]:
+            state = np.empty(mujoco.mj_stateSize(m, kind))
+            mujoco.mj_getState(m, d, state, kind)
+            timed["states"].append(state)
+            timed["model"] = m
+        cpu0 = time.process_time()
+        result = advance(self, n)
+        timed["cpu"] += time.process_time() - cpu0
+        timed["steps"] += result[0]
+        return result
+
+    runner._CompiledSteps.advance = timed_advance
+    try:
+        with tempfile.TemporaryDirectory() as out:
+            result = runner.run(sc, out, plots=False, progress=False)
+    finally:
+        runner._CompiledSteps.advance = advance
+    return result, timed
+
+
+def bare_step_us(model, state) -> float:
+    """A bare mj_step of ``model`` from ``state`` (MuJoCo's integration state, the run's
+    applied loads included), each repeat restored (the restoring measured and subtracted)."""
+    data = mujoco.MjData(model)
+    kind = mujoco.mjtState.mjSTATE_INTEGRATION
+
+    def restore():
+        mujoco.mj_setState(model, data, state, kind)
+
+    def step():
+        restore()
+        mujoco.mj_step(model, data)
+
+    return best_us(step) - best_us(restore)
 
 
 def main() -> None:
     path = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "scenarios" / "paper_lowering_hs1_tp7.toml"
     sc = load_scenario(path)
-    with tempfile.TemporaryDirectory() as out:
-        cpu0, wall0 = time.process_time(), time.perf_counter()
-        result = run(sc, out, plots=False, progress=False)
-        cpu, wall = time.process_time() - cpu0, time.perf_counter() - wall0
+    whole = [whole_command_cpu(path) for _ in range(2)]
+    result, timed = compiled_run(sc)
     with tempfile.TemporaryDirectory() as out:
         cpu0 = time.process_time()
-        python = run(sc, out, plots=False, progress=False, compiled=False)
+        python = runner.run(sc, out, plots=False, progress=False, compiled=False)
         cpu_python = time.process_time() - cpu0
     s = result.summary
+    steps = round(sc.duration_s / sc.solver.timestep_s)
+    full_us = 1e6 * timed["cpu"] / timed["steps"]
+    bare = [bare_step_us(timed["model"], state) for state in timed["states"]]
     print(f"{path.name}: {result.status}, {s['simulated_s']:.0f} s simulated, "
           f"dt {sc.solver.timestep_s} s, {sc.cable.segments} wire links")
-    print(f"  whole run:          {cpu:7.1f} CPU s ({wall:.1f} s wall; paper 1006 CPU s, "
-          f"target <= 40)")
-    print(f"  stepping alone:     {s['cpu_s']:7.1f} CPU s, {s['simulated_per_cpu_s']:.1f} simulated s "
-          f"per CPU s")
-    print(f"  every step in Python: {cpu_python:5.1f} CPU s whole run, "
-          f"{python.summary['cpu_s']:.1f} stepping (the same outputs)")
-
-
-
-    env = Environment.realise(sc)
-    vessel = vessel_data(sc.vessel, water_depth=sc.sea.water_depth_m)
-    sim = VesselSimulation(vessel, env, sc.solver.timestep_s, lift_params=lift_parameters(sc),
-                           lift_coefficients=payload_coefficients(sc))
-    sim.run(5.0)
-    m, d = sim.model, sim.data
-    full_us = step_from_state_us(m, d, sim.step)
-    bare_us = step_from_state_us(m, d, lambda: mujoco.mj_step(m, d))
-    print(f"  full step {full_us:.1f} us, bare MuJoCo step {bare_us:.1f} us, ratio "
-          f"{full_us / bare_us:.2f}")
+    print(f"  whole command:      {min(whole):7.1f} CPU s (runs: "
+          f"{', '.join(f'{w:.1f}' for w in whole)}; paper 1006 CPU s)")
+    print(f"  stepping alone:     {s['cpu_s']:7.1f} CPU s, {s['simulated_per_cpu_s']:.1f} "
+          f"simulated s per CPU s")
+    print(f"  every step in Python: {python.summary['cpu_s']:5.1f} CPU s stepping, "
+          f"{cpu_python:.1f} the run (the same outputs)")
+    print(f"  full step (compiled calls): {full_us:.1f} us over {timed['steps']} of {steps} "
+          f"steps ({timed['steps'] / steps:.0%})")
+    print(f"  bare MuJoCo step from the run's states at {', '.join(f'{t:g}' for t in STATE_TIMES)}"
+          f" s: {', '.join(f'{b:.1f}' for b in bare)} us; full / bare "
+          f"{full_us / np.mean(bare):.2f}")
 
 
 if __name__ == "__main__":

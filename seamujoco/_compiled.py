@@ -14,9 +14,17 @@ import math
 from numba import njit
 
 
-def cached_njit(**options):
+def cached_njit(refcounts: bool = True, **options):
     """``numba.njit(cache=True, **options)``, or without the cache when there is nowhere
-    to keep one."""
+    to keep one.
+
+    refcounts=False for a kernel that makes no arrays (it works in arrays it is given and
+    calls only such kernels): numba's runtime then leaves out its reference counting of the
+    arrays passed, an atomic increment and decrement of each at every call, which cost 8 %
+    of the per-step kernels (they pass some hundred arrays a step)."""
+    if not refcounts:
+        options["_nrt"] = False
+
     def decorate(function):
         try:
             return njit(cache=True, **options)(function)
@@ -26,7 +34,7 @@ def cached_njit(**options):
     return decorate
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def wrap_pi(angle: float) -> float:
     """An angle (rad) wrapped to [-pi, pi) in compiled code: seamujoco.conventions.wrap_angle
     for the kernels."""

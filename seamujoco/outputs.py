@@ -297,11 +297,12 @@ def cf_units(name: str) -> tuple[str, str]:
 
 
 def write_netcdf(path: Path, tables: dict[str, dict[str, np.ndarray]], attrs: dict) -> None:
-    """The run's tables as one NetCDF dataset (xarray, netCDF3 by scipy, CF-1.8 attributes):
+    """The run's tables as one NetCDF dataset (NetCDF-3 written by scipy, CF-1.8 attributes):
     the CSVs' columns under their own names with ``units`` and ``long_name``, on the
     dimension ``time`` (the recorded instants) or, for the DP's, ``dp_time`` (its control
-    instants). Written to a temporary name and moved into place."""
-    import xarray as xr
+    instants). Written to a temporary name and moved into place. (Not through xarray: its
+    writer imports pandas, dask and distributed, half a second of each run.)"""
+    from scipy.io import netcdf_file
 
     variables, coords = {}, {}
     for table, columns in tables.items():
@@ -318,10 +319,17 @@ def write_netcdf(path: Path, tables: dict[str, dict[str, np.ndarray]], attrs: di
             key = name if name not in variables else f"{table}_{name}"
             variables[key] = (dim, np.asarray(values, float),
                               {"units": units, "long_name": long_name, "table": f"{table}.csv"})
-    dataset = xr.Dataset(variables, coords=coords, attrs={
-        "Conventions": "CF-1.8", "source": "seamujoco", **attrs})
     tmp = path.with_name(path.name + ".tmp")
-    dataset.to_netcdf(tmp, engine="scipy")
+    with netcdf_file(tmp, "w", version=2) as f:
+        for key, value in {"Conventions": "CF-1.8", "source": "seamujoco", **attrs}.items():
+            setattr(f, key, value)
+        for key, (dim, values, attributes) in {**coords, **variables}.items():
+            if dim not in f.dimensions:
+                f.createDimension(dim, len(coords[dim][1]))
+            variable = f.createVariable(key, "d", (dim,))
+            variable[:] = values
+            for name, value in attributes.items():
+                setattr(variable, name, value)
     os.replace(tmp, path)
 
 

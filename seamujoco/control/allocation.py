@@ -24,7 +24,7 @@ from scipy import optimize
 from seamujoco._compiled import cached_njit
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def within_limits_kernel(f, f_prev, dt, first, second, azimuth, max_squared, margin_scale,
                          rates):
     """Whether the forces f (n_f,) keep every thruster within its magnitude (its margin,

@@ -45,7 +45,7 @@ class ReferenceModel:
         return self.eta.copy(), self.vel.copy(), self.acc.copy()
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def reference_kernel(eta_set, h, substeps, w, zeta, a_max, v_max, eta, vel, acc):
     """``substeps`` explicit steps of h s of the filter (module notes), the acceleration and
     velocity clipped to their limits, the heading error and heading wrapped to [-pi, pi);

@@ -63,7 +63,7 @@ def _exp_nonpositive(x, pow2_neg):
     return p * pow2_neg[np.int64(-n)]
 
 
-@cached_njit(fastmath={"contract"})
+@cached_njit(refcounts=False, fastmath={"contract"})
 def cosine_sum(t, amplitude, omega, phase, scratch):
     """sum_m a_m cos(omega_m t + phi_m) over M terms (a gust series); scratch (>= M,).
 
@@ -116,7 +116,7 @@ def kinematics_scratch(components: int, points: int) -> np.ndarray:
     return np.empty((2 * components + 4, points))
 
 
-@cached_njit(fastmath={"contract"})
+@cached_njit(refcounts=False, fastmath={"contract"})
 def kinematics_kernel(
     points, t, amp, omega, kx, ky, k, phase, depth, wheeler, rho_g,
     zeta, vel, acc, pres, scratch,

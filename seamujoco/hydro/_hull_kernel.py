@@ -19,7 +19,7 @@ DRIFT_MODES = {"none": 0.0, "mean": 1.0, "slow": 2.0}
 WORKSPACE = 78  # vessel_step_kernel's own working space: J, A J (6, 6) and nu (6,)
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def _coefficients(alpha, cx, cy, cn, table):
     if table.shape[0] == 0:
         return cx * math.cos(alpha), cy * math.sin(alpha), cn * math.sin(2.0 * alpha)
@@ -37,7 +37,7 @@ def _coefficients(alpha, cx, cy, cn, table):
     return 0.0, 0.0, 0.0
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def _flow(rho, u, v, frontal, lateral, length, cx, cy, cn, table):
     q = 0.5 * rho * (u * u + v * v)
     if q == 0.0:
@@ -46,7 +46,7 @@ def _flow(rho, u, v, frontal, lateral, length, cx, cy, cn, table):
     return q * frontal * kx, q * lateral * ky, q * lateral * length * kn
 
 
-@cached_njit(fastmath={"contract"})
+@cached_njit(refcounts=False, fastmath={"contract"})
 def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gust, wind_table,
                       current_table, rad_c, rad_ad, rad_band, rad_bd, state, new_state, tau,
                       scratch):
@@ -143,7 +143,7 @@ def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gus
     tau[3] -= p[4] * nu[3] + p[5] * abs(nu[3]) * nu[3]
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def seakeeping_jacobian(c, s, rot, j):
     """J = diag(S^T, S^T R) into j (6, 6): free-joint velocity (v world, omega body) to the
     velocity in seakeeping axes S = Rz(psi_s), c = cos psi_s, s = sin psi_s."""
@@ -155,7 +155,7 @@ def seakeeping_jacobian(c, s, rot, j):
         j[5, 3 + k] = rot[2, k]
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def add_added_mass(mass_matrix, m_index, m_rows, m_cols, added, j, aj):
     """M[index] += (J^T A J)[rows, cols]: the lower triangle of the free joint's block;
     aj (6, 6) working space (A J)."""
@@ -173,7 +173,7 @@ def add_added_mass(mass_matrix, m_index, m_rows, m_cols, added, j, aj):
         mass_matrix[m_index[n]] += acc
 
 
-@cached_njit(fastmath={"contract"})
+@cached_njit(refcounts=False, fastmath={"contract"})
 def vessel_step_kernel(t, gain, xpos, xmat, qvel, mass_matrix, m_index, m_rows, m_cols, added,
                        slow_stage, slow, p, kwp, waves, xre, xim, drift, gust, wind_table, current_table,
                        rad_c, rad_ad, rad_band, rad_bd, state, new_state, tau, scratch,

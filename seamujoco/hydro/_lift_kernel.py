@@ -276,7 +276,7 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     out[11], out[12], out[13], out[14] = slam, exit_force, added, zeta0
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def wire_payout_kernel(axial, payout_speed, g, slide_qpos, slide_dof, top_links, body_mass,
                        xfrc, qpos, qfrc_applied, top_weight):
     """After mj_step1: what the wire's segments need besides their limits (seamujoco.model
@@ -300,7 +300,7 @@ def wire_payout_kernel(axial, payout_speed, g, slide_qpos, slide_dof, top_links,
     top_weight[0] = top
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def set_wire_length_kernel(length, segments, mass_per_length, radius, wire, hook, slide_qpos,
                            body_pos, body_mass, body_ipos, body_inertia, qpos):
     """The winch between two steps (see seamujoco.model.lift.set_wire_length): every link
@@ -324,7 +324,7 @@ def set_wire_length_kernel(length, segments, mass_per_length, radius, wire, hook
         qpos[slide_qpos[j]] -= shift
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def winch_kernel(length, moving, coefficients, limits):
     """The winch's change of the unstretched length to ``length`` in one call: the links and
     slides (``set_wire_length_kernel(length, *moving)``), then the elastic segments'

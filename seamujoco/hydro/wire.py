@@ -28,7 +28,7 @@ from seamujoco._compiled import cached_njit
 STEEL_DENSITY = 7850.0  # kg/m^3, of the wire's and the hook's steel
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def implicitness(x: float) -> float:
     """theta in [0, 1] for a spring of x = (omega_max dt)^2: the stability bound
     1/2 - 2 / x with a margin of 0.1, and 0 (explicit, no numerical damping) where x <= 10/3."""
@@ -37,14 +37,14 @@ def implicitness(x: float) -> float:
     return min(max(0.6 - 2.0 / x, 0.0), 1.0)
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def series_stiffness(length, ea, slings_vertical):
     """Vertical stiffness (N/m) of an unstretched wire ``length`` (m, EA in N) and the slings'
     vertical stiffness in series: 1 / k = L / EA + 1 / k_slings."""
     return 1.0 / (length / ea + 1.0 / slings_vertical)
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def damping_beta(length, ea, mass_per_length, hook_mass, payload_mass, slings_vertical,
                  damping_ratio):
     """Stiffness-proportional damping beta = c / k (s) of every rope for a wire ``length``:
@@ -55,7 +55,7 @@ def damping_beta(length, ea, mass_per_length, hook_mass, payload_mass, slings_ve
                                                                       slings_vertical))
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def hook_stiffness_ratio(length, count, dt, ea, mass_per_length, hook_mass, payload_mass,
                          slings_vertical):
     """x = (omega dt)^2 of the hook's own axial mode: the hook with the bottom half segment
@@ -67,7 +67,7 @@ def hook_stiffness_ratio(length, count, dt, ea, mass_per_length, hook_mass, payl
     return dt * dt * (count * ea / length + slings) / hook
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def axial_coefficients(length, dt, ea, mass_per_length, hook_mass, payload_mass,
                        slings_vertical, damping_ratio, out):
     """Coefficients out (3, n) of n elastic segments of an unstretched wire ``length``:
@@ -95,7 +95,7 @@ def axial_coefficients(length, dt, ea, mass_per_length, hook_mass, payload_mass,
         out[2, j] = implicit - t * dt * k
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def limit_parameters(stiffness, implicit, inverse_weight, dt, solref, solimp):
     """solref (2,) and solimp (5,) of a MuJoCo limit constraint that is exactly a spring of
     ``stiffness`` (N/m) with the implicit coefficient B = ``implicit`` (N s/m; theta dt k +
@@ -120,7 +120,7 @@ def limit_parameters(stiffness, implicit, inverse_weight, dt, solref, solimp):
     solimp[4] = 2.0
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def set_segment_limits(axial, inverse_weight, dt, joints, jnt_solref, jnt_solimp):
     """The elastic segments' limits (``limit_parameters``) from their coefficients axial
     (3, n) (``axial_coefficients``), for the slide joints ``joints`` (n,) of MuJoCo's model

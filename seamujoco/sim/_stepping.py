@@ -51,7 +51,7 @@ def new_extremes() -> np.ndarray:
     return state
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def extremes_kernel(state, tension, s0, s1, s2, s3, slam, leave, fraction, dt, t):
     """After a step at time t (s): the wire's tension (N), the four slings' (N), the payload's
     slamming and exit forces (N) and its submerged fraction, into ``state`` (new_extremes):
@@ -93,7 +93,7 @@ def extremes_kernel(state, tension, s0, s1, s2, s3, slam, leave, fraction, dt, t
         state[SPLASH_TIME] += dt
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def clear_kernel(geom_xpos, geom_xmat, geom_aabb, box, corners, colliders, clearance):
     """Whether the box geom ``box`` (its corners (8, 3) in its own frame) lies at least
     ``clearance`` (m) from each geom of ``colliders`` along one of that geom's axes: a
@@ -153,7 +153,7 @@ def mujoco_functions() -> tuple[int, int, int]:
 DONE, HEADING, WINCH_LIMIT, NON_FINITE, AT_REST = range(5)
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, gain,
                    vessel_arguments, lift, checks, extremes):
     """Up to n physics steps from time t (s), each as the run's Python loop takes it between

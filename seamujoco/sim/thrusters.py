@@ -15,7 +15,7 @@ from seamujoco._compiled import cached_njit
 from seamujoco.control.allocation import ThrustAllocator
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def thruster_step_kernel(force, command, decay, load, out):
     """One physics step of the thrusters' lag, f <- f_cmd + (f - f_cmd) decay (decay =
     exp(-dt / T), the exact solution over a step of constant command), then the delivered
