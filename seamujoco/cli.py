@@ -518,6 +518,11 @@ def main(argv: list[str] | None = None) -> int:
             previous = {sig: signal.signal(sig, handler)
                         for sig in (signal.SIGINT, signal.SIGTERM)}
         args = build_parser().parse_args(argv)
+        if args.command in ("run", "study"):
+            # a step's linear algebra is far too small for threads: OpenBLAS's would only
+            # spin beside it (2-3 % of a run's CPU time), and a study's workers are the
+            # parallelism; set before numpy is first imported, inherited by the workers
+            os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
         code = args.func(args)
         if handler.received:  # came while a module was imported, and was held till now
             raise KeyboardInterrupt

@@ -9,6 +9,7 @@ servo targets at its slewing and luffing rates.
 
 from __future__ import annotations
 
+import gc
 import hashlib
 import json
 import math
@@ -515,6 +516,10 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
     vz_dof = loads.h.payload_dof + 2
     statistics_from = sc.statistics_start() - 1e-9
     done = 0  # steps completed with a finite state
+    # Python's cycle collector would scan the growing record tables over and over (3 % of
+    # a long run) for cycles the loop does not make: off while stepping
+    collecting = gc.isenabled()
+    gc.disable()
     try:
         loads.apply(d.time)  # the loads at the start, for the first row (the step redoes them)
         bad = recorder.record()
@@ -608,6 +613,8 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
             dp.observe(done)  # the controller's row at the last instant, as the others
     finally:
         bar.close()
+        if collecting:
+            gc.enable()
     cpu, wall = time.process_time() - cpu0, time.perf_counter() - wall0
 
     seen = [dec for dec in declarations if dec.fingerprint != fingerprint]
