@@ -15,79 +15,88 @@ from pathlib import Path
 
 import numpy as np
 
-from seamujoco.conventions import pose_world_to_ned, rotation_to_roll_pitch_yaw
-
 
 class Recorder:
-    """Rows of the vessel's, the crane's and the payload's channels after a step."""
+    """Rows of the vessel's, the crane's and the payload's channels after a step, each made
+    by one compiled call (seamujoco.sim._stepping.record_kernel: the columns are its
+    RECORD_COLUMNS, with the time first)."""
 
     def __init__(self, sim, operator) -> None:
+        from seamujoco.hydro._lift_kernel import OUTPUT_INDEX
+        from seamujoco.sim import _stepping as stepping
+
         self.sim, self.operator = sim, operator
-        self.rows: dict[str, list[list[float]]] = {"vessel": [], "crane": [], "payload": []}
-        self.columns: dict[str, list[str]] = {}
+        m, ld = sim.model, sim.lift
+        h = ld.h
+        columns = dict(stepping.RECORD_COLUMNS)
+        stroke = ld.compensator[0] if ld.compensator is not None else -1
+        if stroke >= 0:
+            columns["crane"] = (*columns["crane"], stepping.STROKE_COLUMN)
+        self.columns = {name: ["time_s", *names] for name, names in columns.items()}
+        self._widths = [len(names) for names in columns.values()]
+        self._rows: list[np.ndarray] = []
         self.frames: list[np.ndarray] = []
         self.hook_start_z = None  # the hook's height at the first row, m
         self.lengths: list[float] = []
-        self.static_tension = sim.lift.p.hanging_mass * -sim.model.opt.gravity[2]
-        m = sim.model
-        self._servo_qpos = np.array([m.jnt_qposadr[m.actuator_trnid[i, 0]]
-                                     for i in operator.servo])
+        self.static_tension = ld.p.hanging_mass * -m.opt.gravity[2]
+        at = np.zeros(stepping.RECORD_ADDRESSES, dtype=np.int64)
+        at[stepping.COG_SITE] = sim.handles.sites["vessel_cog"]
+        at[stepping.VESSEL_QPOS] = sim.handles.qpos
+        at[[stepping.SLEW_QPOS, stepping.LUFF_QPOS]] = [m.jnt_qposadr[m.actuator_trnid[i, 0]]
+                                                         for i in operator.servo]
+        at[stepping.TIP_SITE], at[stepping.HOOK_BODY] = h.tip_site, h.hook
+        at[stepping.WIRE_SENSOR], at[stepping.TOP_DOF] = h.segment_sensors[0], h.slide_dofs[0]
+        at[stepping.SLING_SENSOR:stepping.SLING_SENSOR + 4] = h.sling_sensors
+        at[stepping.PAYLOAD_QPOS] = m.jnt_qposadr[m.body_jntadr[h.payload]]
+        at[stepping.PAYLOAD_DOF] = h.payload_dof
+        at[stepping.STROKE_QPOS] = stroke
+        lift_at = np.array([OUTPUT_INDEX[name] for name in (
+            "depth_m", "submerged_fraction", "buoyancy_N", "wave_x_N", "wave_y_N", "wave_z_N",
+            "drag_x_N", "drag_y_N", "drag_z_N", "added_mass_kg", "slamming_N", "exit_N")])
+        d = sim.data
+        self._values = np.zeros(6)
+        self._kernel = (stepping.mujoco_functions()[3], m._address, d._address)
+        self._arrays = (d.qpos, d.qvel, d.qacc, d.sensordata, d.qfrc_applied, d.site_xpos,
+                        d.xpos, ld.out, lift_at, at, self._values)
+        self._record_kernel = stepping.record_kernel
 
     def record(self) -> str | None:
         """Append a row to each table, or, when a value is not finite, nothing: then the
         name of the first such channel ("table.column")."""
-        rows = self._rows()
-        for name, values in rows.items():
-            if not math.isfinite(math.fsum(values.values())):  # one check a table; then which
-                for column, value in values.items():
-                    if not math.isfinite(value):
-                        return f"{name}.{column}"
-        if not math.isfinite(self.sim.data.qpos.sum()):
+        sim, operator, values = self.sim, self.operator, self._values
+        ld = sim.lift
+        values[:] = (ld.length, sim.payout_speed, operator.winch_command(),
+                     operator.reference_travel, 0.0 if self.hook_start_z is None
+                     else self.hook_start_z, ld.h.top_weight[0])
+        row = np.empty(1 + sum(self._widths))
+        row[0] = sim.data.time
+        self._record_kernel(*self._kernel, row[1:], *self._arrays)
+        crane = 1 + self._widths[0]  # the crane's first column in the row
+        if self.hook_start_z is None:  # the hook's heave is its motion from the first row
+            self.hook_start_z = row[crane + 8]
+            row[crane + 9] = row[crane + 8] - self.hook_start_z + operator.reference_travel
+        if not math.isfinite(row.sum()):
+            first = int(np.flatnonzero(~np.isfinite(row))[0]) - 1
+            for name, width in zip(self.columns, self._widths, strict=True):
+                if first < width:
+                    return f"{name}.{self.columns[name][1 + first]}"
+                first -= width
+        if not math.isfinite(sim.data.qpos.sum()):
             return "replay.qpos"
-        t = self.sim.data.time
-        for name, values in rows.items():
-            if name not in self.columns:
-                self.columns[name] = ["time_s", *values]
-            self.rows[name].append([t, *values.values()])
-        self.frames.append(self.sim.data.qpos.copy())
-        self.lengths.append(self.sim.lift.length)
+        self._rows.append(row)
+        self.frames.append(sim.data.qpos.copy())
+        self.lengths.append(ld.length)
         return None
-
-    def _rows(self) -> dict[str, dict[str, float]]:
-        sim = self.sim
-        d, ld = sim.data, sim.lift
-        ch = ld.channels()  # its mj_kinematics brings the sites to the state after the step
-        cog = d.site_xpos[sim.handles.sites["vessel_cog"]].tolist()
-        roll, pitch, yaw = rotation_to_roll_pitch_yaw(sim.rotation())
-        north, east, heading = pose_world_to_ned(*sim.position()[:2], yaw).tolist()
-        vessel = {
-            "cog_x_m": cog[0], "cog_y_m": cog[1], "cog_z_m": cog[2],
-            "roll_deg": math.degrees(roll), "pitch_deg": math.degrees(pitch),
-            "yaw_deg": math.degrees(yaw), "north_m": north, "east_m": east,
-            "heading_deg": math.degrees(heading)}
-        slew, luff = d.qpos[self._servo_qpos].tolist()
-        hook_z = float(d.xpos[ld.h.hook][2])
-        if self.hook_start_z is None:
-            self.hook_start_z = hook_z
-        length = ld.length
-        crane = {
-            "slew_deg": math.degrees(slew), "luff_deg": math.degrees(luff),
-            "crane_tip_x_m": ch.pop("crane_tip_x_m"), "crane_tip_y_m": ch.pop("crane_tip_y_m"),
-            "crane_tip_z_m": ch.pop("crane_tip_z_m"), "wire_length_m": length,
-            "winch_speed_m_s": sim.payout_speed,
-            "winch_command_m_s": self.operator.winch_command(),
-            "hook_z_m": hook_z, "hook_heave_m": hook_z - self.hook_start_z
-            + self.operator.reference_travel, "wire_tension_N": ch.pop("wire_tension_N")}
-        if "compensator_stroke_m" in ch:
-            crane["compensator_stroke_m"] = ch.pop("compensator_stroke_m")
-        return {"vessel": vessel, "crane": crane, "payload": ch}
 
     def tables(self, dp) -> dict[str, dict[str, np.ndarray]]:
         out = {}
-        for name, rows in self.rows.items():
-            if rows:
-                values = np.array(rows)
-                out[name] = {c: values[:, i] for i, c in enumerate(self.columns[name])}
+        if self._rows:
+            rows = np.array(self._rows)
+            first = 1
+            for name, width in zip(self.columns, self._widths, strict=True):
+                out[name] = {"time_s": rows[:, 0], **{
+                    c: rows[:, first + i] for i, c in enumerate(self.columns[name][1:])}}
+                first += width
         h = dp.history()
         if len(h["time"]):
             eta, hat, tau, sp = h["eta_measured"], h["eta_hat"], h["tau_command"], h["set_point"]
@@ -110,7 +119,7 @@ class Recorder:
         return out
 
     def replay(self) -> dict[str, np.ndarray]:
-        return {"time_s": np.array([r[0] for r in self.rows["crane"]]),
+        return {"time_s": np.array([r[0] for r in self._rows]),
                 "qpos": np.array(self.frames), "wire_length_m": np.array(self.lengths)}
 
 

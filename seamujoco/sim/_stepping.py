@@ -29,7 +29,7 @@ from llvmlite import ir
 from numba import types
 from numba.extending import intrinsic
 
-from seamujoco._compiled import cached_njit
+from seamujoco._compiled import cached_njit, wrap_pi
 from seamujoco.hydro._hull_kernel import vessel_step_kernel
 from seamujoco.hydro._lift_kernel import lift_loads_kernel, winch_kernel
 from seamujoco.sim.thrusters import thruster_step_kernel
@@ -141,12 +141,101 @@ def _call(typingctx, function, model, data):
 
 
 @lru_cache(maxsize=1)
-def mujoco_functions() -> tuple[int, int, int]:
-    """The addresses of mj_step1, mj_factorM and mj_step2 in the library ``mujoco`` loaded."""
+def mujoco_functions() -> tuple[int, int, int, int]:
+    """The addresses of mj_step1, mj_factorM, mj_step2 and mj_kinematics in the library
+    ``mujoco`` loaded."""
     folder = os.path.dirname(mujoco.__file__)
     library = ctypes.CDLL(sorted(glob.glob(os.path.join(folder, "libmujoco*")))[0])
     return tuple(ctypes.cast(getattr(library, name), ctypes.c_void_p).value
-                 for name in ("mj_step1", "mj_factorM", "mj_step2"))
+                 for name in ("mj_step1", "mj_factorM", "mj_step2", "mj_kinematics"))
+
+
+# a record's row (record_kernel), table by table in their columns' order
+RECORD_COLUMNS = {
+    "vessel": ("cog_x_m", "cog_y_m", "cog_z_m", "roll_deg", "pitch_deg", "yaw_deg", "north_m",
+               "east_m", "heading_deg"),
+    "crane": ("slew_deg", "luff_deg", "crane_tip_x_m", "crane_tip_y_m", "crane_tip_z_m",
+              "wire_length_m", "winch_speed_m_s", "winch_command_m_s", "hook_z_m",
+              "hook_heave_m", "wire_tension_N"),  # then compensator_stroke_m where there is one
+    "payload": ("sling_1_tension_N", "sling_2_tension_N", "sling_3_tension_N",
+                "sling_4_tension_N", "payload_x_m", "payload_y_m", "payload_z_m",
+                "payload_vx_m_s", "payload_vy_m_s", "payload_vz_m_s", "payload_qw", "payload_qx",
+                "payload_qy", "payload_qz", "payload_depth_m", "submerged_fraction",
+                "buoyancy_N", "wave_force_x_N", "wave_force_y_N", "wave_force_z_N",
+                "drag_force_x_N", "drag_force_y_N", "drag_force_z_N", "added_mass_force_x_N",
+                "added_mass_force_y_N", "added_mass_force_z_N", "slamming_force_N",
+                "exit_force_N"),
+}
+STROKE_COLUMN = "compensator_stroke_m"
+# record_kernel's addresses (at) and values
+(COG_SITE, VESSEL_QPOS, SLEW_QPOS, LUFF_QPOS, TIP_SITE, HOOK_BODY, WIRE_SENSOR, TOP_DOF,
+ SLING_SENSOR, PAYLOAD_QPOS, PAYLOAD_DOF, STROKE_QPOS) = (0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 13, 14)
+RECORD_ADDRESSES = 15
+WIRE_LENGTH, PAYOUT_SPEED, WINCH_COMMAND, REFERENCE_TRAVEL, HOOK_START_Z, TOP_WEIGHT = range(6)
+_DEGREES = 180.0 / math.pi  # math.degrees' factor
+
+
+@cached_njit(refcounts=False)
+def record_kernel(kinematics, model, data, row, qpos, qvel, qacc, sensordata, qfrc_applied,
+                  site_xpos, xpos, lift_out, lift_at, at, values):
+    """A record's row after a step (RECORD_COLUMNS: the vessel's, the crane's and the
+    payload's channels) into row, as seamujoco.outputs.Recorder defines them: the sites
+    brought to the step's end first (mj_kinematics, at address ``kinematics``; after mj_step2
+    the derived positions are the step's start). at: RECORD_ADDRESSES addresses (sites,
+    qpos / dof / sensor addresses, body ids; STROKE_QPOS -1: no compensator); values: the
+    wire length, payout speed, winch command, reference travel and hook start height (m,
+    m/s) and the top links' weight (N); lift_at (12,) the lift kernel's outputs in the
+    payload's columns: depth, fraction, buoyancy, wave and drag xyz, added mass (kg),
+    slamming, exit. Returns the number of values written."""
+    _call(kinematics, model, data)
+    q = at[VESSEL_QPOS]
+    w, x, y, z = qpos[q + 3], qpos[q + 4], qpos[q + 5], qpos[q + 6]
+    # R = Rz(yaw) Ry(pitch) Rx(roll) from the unit quaternion (w, x, y, z)
+    r00 = w * w + x * x - y * y - z * z
+    r10 = 2.0 * (x * y + w * z)
+    r20 = 2.0 * (x * z - w * y)
+    r21 = 2.0 * (y * z + w * x)
+    r22 = w * w - x * x - y * y + z * z
+    pitch = -math.asin(max(-1.0, min(1.0, r20)))
+    roll = math.atan2(r21, r22)
+    yaw = math.atan2(r10, r00)
+    c = at[COG_SITE]
+    row[0], row[1], row[2] = site_xpos[c, 0], site_xpos[c, 1], site_xpos[c, 2]
+    row[3], row[4], row[5] = roll * _DEGREES, pitch * _DEGREES, yaw * _DEGREES
+    row[6], row[7] = qpos[q], -qpos[q + 1]  # north, east
+    row[8] = wrap_pi(-yaw) * _DEGREES
+    # the crane
+    tip, hook = at[TIP_SITE], at[HOOK_BODY]
+    tension = (sensordata[at[WIRE_SENSOR]] - qfrc_applied[at[TOP_DOF]] + values[TOP_WEIGHT])
+    row[9], row[10] = qpos[at[SLEW_QPOS]] * _DEGREES, qpos[at[LUFF_QPOS]] * _DEGREES
+    row[11], row[12], row[13] = site_xpos[tip, 0], site_xpos[tip, 1], site_xpos[tip, 2]
+    row[14], row[15], row[16] = values[WIRE_LENGTH], values[PAYOUT_SPEED], values[WINCH_COMMAND]
+    row[17] = xpos[hook, 2]
+    row[18] = xpos[hook, 2] - values[HOOK_START_Z] + values[REFERENCE_TRAVEL]
+    row[19] = tension
+    n = 20
+    if at[STROKE_QPOS] >= 0:
+        row[n] = qpos[at[STROKE_QPOS]]
+        n += 1
+    # the payload
+    for i in range(4):
+        row[n + i] = sensordata[at[SLING_SENSOR + i]]
+    n += 4
+    p, v = at[PAYLOAD_QPOS], at[PAYLOAD_DOF]
+    for i in range(3):
+        row[n + i] = qpos[p + i]
+        row[n + 3 + i] = qvel[v + i]
+    for i in range(4):
+        row[n + 6 + i] = qpos[p + 3 + i]
+    n += 10
+    for i in range(9):  # depth, fraction, buoyancy, wave and drag forces
+        row[n + i] = lift_out[lift_at[i]]
+    n += 9
+    for i in range(3):
+        row[n + i] = -lift_out[lift_at[9]] * qacc[v + i]
+    n += 3
+    row[n], row[n + 1] = lift_out[lift_at[10]], lift_out[lift_at[11]]
+    return n + 2
 
 
 # why advance_kernel stopped before its n steps
@@ -177,7 +266,7 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
     weight (1,), qfrc_applied, lift outputs, slamming, exit and submerged-fraction indices,
     payload vz dof): extremes_kernel after each step from the statistics' start, and the
     payload's last vertical speed."""
-    step1, factor, step2 = functions
+    step1, factor, step2, _ = functions
     slow, x_heading, heading_step = heading
     on, force, command, decay, load, body_external = thrusters
     speed, length, params, segment, links, longest, shortest, travel, winch_arguments = winch
