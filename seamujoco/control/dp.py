@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from seamujoco._compiled import cached_njit, wrap_pi
 from seamujoco.control.allocation import ThrustAllocator
 from seamujoco.control.observer import PassiveObserver
 from seamujoco.control.reference import ReferenceModel
@@ -36,6 +37,35 @@ def pole_placement(mass: np.ndarray, damping: np.ndarray, natural_period, dampin
     kd = np.diag(np.maximum(2.0 * damping_ratio * wn * m - d, 0.0))
     ki = np.diag(integral_ratio * wn * wn**2 * m)
     return kp, kd, ki
+
+
+@cached_njit(refcounts=False)
+def pid_kernel(eta_d, vel_d, eta_hat, nu_hat, gains, integral, bias, feedforward, error, tau):
+    """The PID of the module notes: error e = eta_d - eta^ (heading wrapped to [-pi, pi)),
+    tau = R(psi^)^T (K_p e + K_d (eta_d' - R(psi^) nu^) + K_i int e), less R^T b^ with the
+    bias feed-forward; gains (3, 3, 3): K_p, K_d, K_i. e and tau (3,) written."""
+    c, s = math.cos(eta_hat[2]), math.sin(eta_hat[2])
+    for i in range(3):
+        error[i] = eta_d[i] - eta_hat[i]
+    error[2] = wrap_pi(error[2])
+    # e' = eta_d' - R nu^,  R = [[c, -s, 0], [s, c, 0], [0, 0, 1]]
+    e_dot0 = vel_d[0] - (c * nu_hat[0] - s * nu_hat[1])
+    e_dot1 = vel_d[1] - (s * nu_hat[0] + c * nu_hat[1])
+    e_dot2 = vel_d[2] - nu_hat[2]
+    ned = tau  # the command in NED first, then rotated in place
+    for i in range(3):
+        acc = 0.0
+        for j in range(3):
+            acc += gains[0, i, j] * error[j]
+        acc += gains[1, i, 0] * e_dot0 + gains[1, i, 1] * e_dot1 + gains[1, i, 2] * e_dot2
+        for j in range(3):
+            acc += gains[2, i, j] * integral[j]
+        if feedforward:
+            acc -= bias[i]
+        ned[i] = acc
+    x, y = ned[0], ned[1]
+    tau[0] = c * x + s * y  # R^T
+    tau[1] = -s * x + c * y
 
 
 @dataclass
@@ -85,6 +115,7 @@ class DPController:
         self.set_point = self.eta0.copy() if self.set_point is None else np.asarray(self.set_point, float)
         self.kp, self.kd, self.ki = pole_placement(self.mass, self.damping, self.natural_period,
                                                    self.damping_ratio, self.integral_ratio)
+        self._gains = np.stack([self.kp, self.kd, self.ki])
         self.reference = ReferenceModel(self.eta0, self.reference_period, 1.0, self.max_velocity,
                                         self.max_acceleration)
         self.observer = PassiveObserver(self.mass, self.damping, self.peak_period, self.eta0,
@@ -144,13 +175,9 @@ class DPController:
             d[2] = wrap_angle(d[2])
             nu_hat = rotation_ned(y[2]).T @ (d / dt)
         self._last_y = y
-        e = eta_d - eta_hat
-        e[2] = wrap_angle(e[2])
-        rot = rotation_ned(eta_hat[2])
-        e_dot = vel_d - rot @ nu_hat
-        tau = rot.T @ (self.kp @ e + self.kd @ e_dot + self.ki @ self.integral)
-        if self.bias_feedforward:
-            tau -= rot.T @ bias
+        e, tau = np.empty(3), np.empty(3)
+        pid_kernel(eta_d, vel_d, eta_hat, nu_hat, self._gains, self.integral, bias,
+                   self.bias_feedforward, e, tau)
         if self.allocator is None:
             forces, delivered, saturated = tau, tau, False
         else:

@@ -148,15 +148,15 @@ class PassiveObserver:
     def update(self, y: np.ndarray, tau: np.ndarray, dt: float, substeps: int = 1):
         """Advance by dt with the measurement y (3,) and the thrust tau (3,) acting over it;
         returns (eta^, nu^, b^)."""
-        y = np.asarray(y, float).copy()
+        y = np.asarray(y, float)
         # keep the heading estimate on the measurement's branch
-        self.eta[2] = y[2] - wrap_angle(y[2] - self.eta[2])
+        self.eta[2] = y[2] - float(wrap_angle(y[2] - self.eta[2]))
         state = np.concatenate([self.xi, self.eta, self.bias, self.nu])
         observer_rk4_kernel(state, y, np.asarray(tau, float), dt / substeps, substeps,
                             self.a_w, self.k1, self.k2, self.k3, self.k4, self.t_inv,
                             self.mass_inv, self.damping)
         self.xi, self.eta, self.bias, self.nu = state[:6], state[6:9], state[9:12], state[12:15]
-        self.eta[2] = wrap_angle(self.eta[2])
+        self.eta[2] = float(wrap_angle(self.eta[2]))
         return self.eta.copy(), self.nu.copy(), self.bias.copy()
 
     @property
