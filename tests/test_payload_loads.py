@@ -83,7 +83,7 @@ def test_drag_in_steady_current_on_a_fixed_submerged_box(heading):
     sub = payload.box_submergence(centre, rot, size, 0.0)
     u = env.current_velocity(sub.centroid[None])[0]
     areas = np.array([size[1] * size[2], size[0] * size[2], size[0] * size[1]])
-    f = payload.drag_force(RHO, np.full(3, 1.05), areas, sub.fraction, u, rot)
+    f = payload.drag_force(RHO, np.full(3, 1.05), areas, sub.fraction, u, rot, np.empty(3))
     across = areas[0] if heading == 0.0 else areas[1]
     assert f[0] == pytest.approx(0.5 * RHO * 1.05 * across * 0.8**2, rel=1e-9)
     assert abs(f[1]) < 1e-9 and abs(f[2]) < 1e-9
@@ -122,12 +122,13 @@ def test_wave_inertia_force_matches_the_froude_krylov_pressure_integral(period, 
             f -= p.sum() * (1.0 / n**2) * normal
         fk.append(f)
         acc = env.kinematics(centre[None], t).acceleration[0]
-        eq6.append(payload.wave_inertia_force(RHO, 0.0, 1.0, np.asarray(acc, float)))
+        eq6.append(payload.wave_inertia_force(RHO, 0.0, 1.0, np.asarray(acc, float), np.empty(3)))
     fk, eq6 = np.array(fk), np.array(eq6)
     amp = np.abs(eq6).max()
     assert np.abs(fk - eq6).max() < 0.02 * amp
     assert amp == pytest.approx(RHO * a * w**2 * math.exp(-w**2 / G * depth), rel=1e-3)
-    with_diffraction = payload.wave_inertia_force(RHO, 0.68, 1.0, np.array([1.0, 0.0, 0.0]))
+    with_diffraction = payload.wave_inertia_force(RHO, 0.68, 1.0, np.array([1.0, 0.0, 0.0]),
+                                                   np.empty(3))
     assert with_diffraction[0] == pytest.approx(RHO * 1.68)
 
 
@@ -154,7 +155,8 @@ def test_drag_areas_are_the_wet_part_projected(tilt_deg, centre_z, slope):
     c, s = math.cos(math.radians(tilt_deg)), math.sin(math.radians(tilt_deg))
     rot = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]) @ rot_z(0.3)
     centre = np.array([0.2, -0.1, centre_z])
-    areas = payload.wetted_projected_areas(centre, rot, size, 0.0, slope, 0.5 * slope)
+    areas = payload.wetted_projected_areas(centre, rot, size, 0.0, slope, 0.5 * slope,
+                                           np.empty(3))
     n = 80
     grid = (np.stack(np.meshgrid(*[(np.arange(n) + 0.5) / n - 0.5] * 3, indexing="ij"), -1)
             .reshape(-1, 3) * size)
@@ -167,5 +169,5 @@ def test_drag_areas_are_the_wet_part_projected(tilt_deg, centre_z, slope):
         expected = len(cells) * size[u] * size[v] / n**2
         assert areas[axis] == pytest.approx(expected, rel=0.01, abs=2 * size[u] * size[v] / n)
     upright = payload.wetted_projected_areas(np.array([0.0, 0.0, 0.3]), np.eye(3), size, 0.0,
-                                             0.0, 0.0)
+                                             0.0, 0.0, np.empty(3))
     assert_allclose(upright, [1.5 * 0.1, 1.0 * 0.1, 1.0 * 1.5], rtol=1e-12)

@@ -90,12 +90,13 @@ def lift_workspace(wire_links: int, components: int, gust_terms: int) -> tuple:
     """The working arrays of lift_loads_kernel (its last argument), made once: the wire
     links, the payload's centre of buoyancy and the hook as points (P, 3); the sea's
     elevation (P,), velocity and acceleration (3, P), pressure (P,) and working space there;
-    the gust series (M,); the centre of buoyancy (3,); four vectors (4, 3) for the payload's
-    relative flow, its areas, its drag coefficients in air and its wave force."""
+    the gust series (M,); the centre of buoyancy (3,); six vectors (6, 3) for the payload's
+    relative flow, its areas, its drag coefficients in air, its wave and drag forces and its
+    wetted areas."""
     points = wire_links + 2
     return (np.empty((points, 3)), np.empty(points), np.empty((3, points)),
             np.empty((3, points)), np.empty(points), kinematics_scratch(components, points),
-            np.empty(gust_terms), np.empty(3), np.empty((4, 3)))
+            np.empty(gust_terms), np.empty(3), np.empty((6, 3)))
 
 
 @cached_njit(fastmath={"contract"})
@@ -158,9 +159,9 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
 
     # ---- payload -------------------------------------------------------------------------
     vx, vy, vz = _point_velocity(cvel, subtree_com, rootid, payload, px, py, pz)
-    relative, areas, air_drag = vectors[0], vectors[1], vectors[2]
+    relative, areas, air_drag, wave, drag, wet = (vectors[0], vectors[1], vectors[2],
+                                                  vectors[3], vectors[4], vectors[5])
     areas[0], areas[1], areas[2] = size[1] * size[2], size[0] * size[2], size[0] * size[1]
-    wave = vectors[3]
     wave[:] = 0.0
     buoy = slam = exit_force = 0.0
     if volume > 0.0:
@@ -169,15 +170,15 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
         relative[1] = ucy + vel[1, n_wire] - vy
         relative[2] = vel[2, n_wire] - vz
         buoy = rho * g * volume
-        wave[:] = wave_inertia_force(rho, p[11], volume, accw[:, n_wire])
+        wave_inertia_force(rho, p[11], volume, accw[:, n_wire], wave)
         slam, exit_force = splash_forces(rho, p[12], p[13], areas[2], relative[2], lowest, p[14])
-        wet = wetted_projected_areas(xpos[payload], rot, size, zeta0, sx, sy)
-        drag = drag_force(rho, p[8:11], wet, 1.0, relative, rot)
+        wetted_projected_areas(xpos[payload], rot, size, zeta0, sx, sy, wet)
+        drag_force(rho, p[8:11], wet, 1.0, relative, rot, drag)
     else:
         speed = _wind_speed(wind_mean, gust_amp, series, dzw, cz)
         relative[0], relative[1], relative[2] = speed * wcos - vx, speed * wsin - vy, -vz
         air_drag[:] = p[15]
-        drag = drag_force(rho_air, air_drag, areas, 1.0, relative, rot)
+        drag_force(rho_air, air_drag, areas, 1.0, relative, rot, drag)
     xfrc[payload, 0] = drag[0] + wave[0]
     xfrc[payload, 1] = drag[1] + wave[1]
     xfrc[payload, 2] = drag[2] + wave[2] + buoy + slam + exit_force

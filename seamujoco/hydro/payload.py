@@ -182,7 +182,7 @@ def _hull_area(px, py, count):
 
 
 @cached_njit()
-def wetted_projected_areas(centre, rotation, size, zeta0, slope_x, slope_y):
+def wetted_projected_areas(centre, rotation, size, zeta0, slope_x, slope_y, out):
     """Projected areas (3,) m^2 of the part of the box below the local surface plane (the
     plane of ``submerged_box``) across each body axis: the convex submerged solid's vertices
     (the wet corners and the crossings of the plane on the 12 edges) projected on the plane
@@ -190,7 +190,8 @@ def wetted_projected_areas(centre, rotation, size, zeta0, slope_x, slope_y):
     bottom face across z, the wet height times the width across x and y.
 
     In body coordinates q the surface is g(q) = g0 + w . q = 0, wet where g < 0, with
-    g0 = c_z - zeta0 and w = R^T (-s_x, -s_y, 1)."""
+    g0 = c_z - zeta0 and w = R^T (-s_x, -s_y, 1). Into ``out`` (3,), which it returns.
+    """
     half = 0.5 * size
     w = np.empty(3)
     for axis in range(3):
@@ -206,7 +207,8 @@ def wetted_projected_areas(centre, rotation, size, zeta0, slope_x, slope_y):
         if level[n] < 0.0:
             wet_corners += 1
     if wet_corners == 8:  # all under: the faces themselves
-        return np.array([size[1] * size[2], size[0] * size[2], size[0] * size[1]])
+        out[0], out[1], out[2] = size[1] * size[2], size[0] * size[2], size[0] * size[1]
+        return out
     points = np.empty((20, 3))
     count = 0
     for n in range(8):
@@ -222,7 +224,7 @@ def wetted_projected_areas(centre, rotation, size, zeta0, slope_x, slope_y):
                 t = level[n] / (level[n] - level[m])
                 points[count] = corners[n] + t * (corners[m] - corners[n])
                 count += 1
-    out = np.zeros(3)
+    out[:] = 0.0
     if count == 0:
         return out
     for axis in range(3):
@@ -232,27 +234,39 @@ def wetted_projected_areas(centre, rotation, size, zeta0, slope_x, slope_y):
 
 
 @cached_njit()
-def drag_force(rho, coefficients, areas, fraction, relative_velocity, rotation):
-    """Quadratic drag (3,) world, per body axis: 1/2 rho C_d,i A_i f |v_r,i| v_r,i.
+def drag_force(rho, coefficients, areas, fraction, relative_velocity, rotation, out):
+    """Quadratic drag (3,) world, per body axis: 1/2 rho C_d,i A_i f |v_r,i| v_r,i; into
+    ``out`` (3,), which it returns.
 
     coefficients, areas (3,): C_d and projected area (m^2) across each body axis;
     relative_velocity (3,) world (fluid minus body), m/s; rotation (3, 3) body to world."""
-    fb = np.empty(3)
+    f0 = _axis_drag(rho, coefficients, areas, fraction, relative_velocity, rotation, 0)
+    f1 = _axis_drag(rho, coefficients, areas, fraction, relative_velocity, rotation, 1)
+    f2 = _axis_drag(rho, coefficients, areas, fraction, relative_velocity, rotation, 2)
     for i in range(3):
-        vb = (rotation[0, i] * relative_velocity[0] + rotation[1, i] * relative_velocity[1]
-              + rotation[2, i] * relative_velocity[2])
-        fb[i] = 0.5 * rho * coefficients[i] * areas[i] * fraction * abs(vb) * vb
-    out = np.empty(3)
-    for i in range(3):
-        out[i] = rotation[i, 0] * fb[0] + rotation[i, 1] * fb[1] + rotation[i, 2] * fb[2]
+        out[i] = rotation[i, 0] * f0 + rotation[i, 1] * f1 + rotation[i, 2] * f2
     return out
 
 
+@cached_njit(inline="always")
+def _axis_drag(rho, coefficients, areas, fraction, relative_velocity, rotation, i):
+    """The drag along body axis i: the relative velocity there, (R^T v_r)_i, in the
+    quadratic law."""
+    vb = (rotation[0, i] * relative_velocity[0] + rotation[1, i] * relative_velocity[1]
+          + rotation[2, i] * relative_velocity[2])
+    return 0.5 * rho * coefficients[i] * areas[i] * fraction * abs(vb) * vb
+
+
 @cached_njit()
-def wave_inertia_force(rho, added_mass_coefficient, submerged_volume, fluid_acceleration):
+def wave_inertia_force(rho, added_mass_coefficient, submerged_volume, fluid_acceleration,
+                       out):
     """Froude-Krylov + diffraction force (3,): rho V_sub (1 + C_a) du/dt (paper eq. 6, the
-    Froude-Krylov part, with the diffraction term of Morison's equation)."""
-    return rho * submerged_volume * (1.0 + added_mass_coefficient) * fluid_acceleration
+    Froude-Krylov part, with the diffraction term of Morison's equation); into ``out`` (3,),
+    which it returns."""
+    factor = rho * submerged_volume * (1.0 + added_mass_coefficient)
+    for i in range(3):
+        out[i] = factor * fluid_acceleration[i]
+    return out
 
 
 @cached_njit()
