@@ -5,13 +5,33 @@ is not writable (a system install), in the user's cache folder (~/.cache/numba o
 NUMBA_CACHE_DIR). Where neither can be written (a read-only install run with no writable
 home), numba refuses ``cache=True`` at import; the kernels are then compiled in each process
 instead, which costs seconds, not the run.
+
+numba checks a cached kernel against its own source file only, while a kernel that calls
+another module's kernel holds that one's code compiled in: edit the callee, and the caller's
+cache would go on running the old code. So every kernel's cache is also keyed to the sources
+of all the package's kernel modules (``kernel_sources_digest``): any change to one of them
+compiles every kernel again, once.
 """
 
 from __future__ import annotations
 
+import hashlib
 import math
+from functools import lru_cache
+from pathlib import Path
 
 from numba import njit
+
+
+@lru_cache(maxsize=1)
+def kernel_sources_digest() -> str:
+    """A digest of the sources of every module of the package that defines kernels."""
+    digest = hashlib.sha256()
+    for path in sorted(Path(__file__).parent.rglob("*.py")):
+        text = path.read_bytes()
+        if b"cached_njit(" in text:
+            digest.update(path.name.encode() + b"\0" + text)
+    return digest.hexdigest()[:16]
 
 
 def cached_njit(refcounts: bool = True, **options):
@@ -26,6 +46,9 @@ def cached_njit(refcounts: bool = True, **options):
         options["_nrt"] = False
 
     def decorate(function):
+        # numba names the cache files after the qualified name: with the digest in it, a
+        # change to any kernel module leaves every earlier cache file unread
+        function.__qualname__ = f"{function.__qualname__}_{kernel_sources_digest()}"
         try:
             return njit(cache=True, **options)(function)
         except RuntimeError:  # "cannot cache function ...: no locator available"

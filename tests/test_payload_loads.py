@@ -156,7 +156,7 @@ def test_drag_areas_are_the_wet_part_projected(tilt_deg, centre_z, slope):
     rot = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]) @ rot_z(0.3)
     centre = np.array([0.2, -0.1, centre_z])
     areas = payload.wetted_projected_areas(centre, rot, size, 0.0, slope, 0.5 * slope,
-                                           np.empty(3))
+                                           np.empty(3), payload.geometry_work())
     n = 80
     grid = (np.stack(np.meshgrid(*[(np.arange(n) + 0.5) / n - 0.5] * 3, indexing="ij"), -1)
             .reshape(-1, 3) * size)
@@ -169,5 +169,5 @@ def test_drag_areas_are_the_wet_part_projected(tilt_deg, centre_z, slope):
         expected = len(cells) * size[u] * size[v] / n**2
         assert areas[axis] == pytest.approx(expected, rel=0.01, abs=2 * size[u] * size[v] / n)
     upright = payload.wetted_projected_areas(np.array([0.0, 0.0, 0.3]), np.eye(3), size, 0.0,
-                                             0.0, 0.0, np.empty(3))
+                                             0.0, 0.0, np.empty(3), payload.geometry_work())
     assert_allclose(upright, [1.5 * 0.1, 1.0 * 0.1, 1.0 * 1.5], rtol=1e-12)

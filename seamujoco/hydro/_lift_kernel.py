@@ -23,6 +23,7 @@ from seamujoco._compiled import cached_njit
 from seamujoco.environment._airy_kernels import _sincos, dot, kinematics_kernel, kinematics_scratch
 from seamujoco.hydro.payload import (
     drag_force,
+    geometry_work,
     splash_forces,
     submerged_box,
     wave_inertia_force,
@@ -92,14 +93,14 @@ def lift_workspace(wire_links: int, components: int, gust_terms: int) -> tuple:
     elevation (P,), velocity and acceleration (3, P), pressure (P,) and working space there;
     the gust series (M,); the centre of buoyancy (3,); six vectors (6, 3) for the payload's
     relative flow, its areas, its drag coefficients in air, its wave and drag forces and its
-    wetted areas."""
+    wetted areas; the box geometry's working array (seamujoco.hydro.payload.geometry_work)."""
     points = wire_links + 2
     return (np.empty((points, 3)), np.empty(points), np.empty((3, points)),
             np.empty((3, points)), np.empty(points), kinematics_scratch(components, points),
-            np.empty(gust_terms), np.empty(3), np.empty((6, 3)))
+            np.empty(gust_terms), np.empty(3), np.empty((6, 3)), geometry_work())
 
 
-@cached_njit(fastmath={"contract"})
+@cached_njit(refcounts=False, fastmath={"contract"})
 def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, hook, wire, xpos,
                       xmat, xipos, cvel, subtree_com, rootid, xfrc, mass_matrix, am_index, qpos,
                       qfrc_applied, axial, slide_qpos, slide_dof, top_links, body_mass,
@@ -135,10 +136,11 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
         sy -= amp[j] * ky[j] * c
 
     # ---- submerged part of the tilted box under that plane (exact clipping) --------------
-    points, zeta, vel, accw, pres, kinematics_work, series, centroid, vectors = work
+    points, zeta, vel, accw, pres, kinematics_work, series, centroid, vectors, geometry = work
     rot = xmat[payload].reshape(3, 3)
     size = p[5:8]
-    volume, lowest = submerged_box(xpos[payload], rot, size, zeta0, sx, sy, centroid)
+    volume, lowest = submerged_box(xpos[payload], rot, size, zeta0, sx, sy, centroid,
+                                   geometry)
     fraction = min(volume / (size[0] * size[1] * size[2]), 1.0)
     px, py, pz = centroid[0], centroid[1], centroid[2]
 
@@ -172,7 +174,7 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
         buoy = rho * g * volume
         wave_inertia_force(rho, p[11], volume, accw[:, n_wire], wave)
         slam, exit_force = splash_forces(rho, p[12], p[13], areas[2], relative[2], lowest, p[14])
-        wetted_projected_areas(xpos[payload], rot, size, zeta0, sx, sy, wet)
+        wetted_projected_areas(xpos[payload], rot, size, zeta0, sx, sy, wet, geometry)
         drag_force(rho, p[8:11], wet, 1.0, relative, rot, drag)
     else:
         speed = _wind_speed(wind_mean, gust_amp, series, dzw, cz)

@@ -69,45 +69,55 @@ class Submergence:
     lowest_depth: float
 
 
+GEOMETRY_WORK = 96  # rows (of 3) of the box geometry's working array (geometry_work)
+
+
+def geometry_work() -> np.ndarray:
+    """The working array of submerged_box and wetted_projected_areas, rows of 3: the sheared
+    or local corners (8), their levels (8), the wet solid's vertices (20), their projection
+    sorted (20) and its hull (40)."""
+    return np.empty((GEOMETRY_WORK, 3))
+
+
 @cached_njit(inline="always")
-def _add_triangle_moments(a, b, c, acc):
-    """Adds int z n_z dS, int x z n_z dS, int y z n_z dS, int z^2/2 n_z dS over the triangle
-    (a, b, c) to acc (4,): exact for flat triangles (seamujoco.hydro.hydrostatics)."""
+def _triangle_moments(a, b, c):
+    """(int z n_z dS, int x z n_z dS, int y z n_z dS, int z^2/2 n_z dS) over the triangle
+    (a, b, c): exact for flat triangles (seamujoco.hydro.hydrostatics)."""
     nz = 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
     sxz = a[0] * a[2] + b[0] * b[2] + c[0] * c[2]
     syz = a[1] * a[2] + b[1] * b[2] + c[1] * c[2]
     szz = a[2] * a[2] + b[2] * b[2] + c[2] * c[2]
     tx, ty, tz = a[0] + b[0] + c[0], a[1] + b[1] + c[1], a[2] + b[2] + c[2]
-    acc[0] += tz / 3.0 * nz
-    acc[1] += (sxz + tx * tz) / 12.0 * nz
-    acc[2] += (syz + ty * tz) / 12.0 * nz
-    acc[3] += 0.5 * (szz + tz * tz) / 12.0 * nz
+    return (tz / 3.0 * nz, (sxz + tx * tz) / 12.0 * nz, (syz + ty * tz) / 12.0 * nz,
+            0.5 * (szz + tz * tz) / 12.0 * nz)
 
 
-@cached_njit()
-def submerged_box(centre, rotation, size, zeta0, slope_x, slope_y, centroid):
+@cached_njit(refcounts=False)
+def submerged_box(centre, rotation, size, zeta0, slope_x, slope_y, centroid, work):
     """Volume (m^3) below the plane z = zeta0 + s_x (x - x_c) + s_y (y - y_c) of a box at
     ``centre`` (3,), rotation (3, 3) body to world, edge lengths size (3,); its centroid into
-    centroid (3,) (the box centre when dry or fully wet); returns (volume, lowest depth)."""
-    sheared = np.empty((8, 3))
+    centroid (3,) (the box centre when dry or fully wet); returns (volume, lowest depth).
+    work: geometry_work()."""
+    sheared = work[:8]
     zmin, zmax = 1e300, -1e300
     for v in range(8):
-        local = _UNIT_BOX_VERTICES[v] * size
+        l0 = _UNIT_BOX_VERTICES[v, 0] * size[0]
+        l1 = _UNIT_BOX_VERTICES[v, 1] * size[1]
+        l2 = _UNIT_BOX_VERTICES[v, 2] * size[2]
         for i in range(3):
-            sheared[v, i] = centre[i] + (rotation[i, 0] * local[0] + rotation[i, 1] * local[1]
-                                         + rotation[i, 2] * local[2])
+            sheared[v, i] = centre[i] + (rotation[i, 0] * l0 + rotation[i, 1] * l1
+                                         + rotation[i, 2] * l2)
         sheared[v, 2] -= zeta0 + slope_x * (sheared[v, 0] - centre[0]) + slope_y * (
             sheared[v, 1] - centre[1])
         zmin = min(zmin, sheared[v, 2])
         zmax = max(zmax, sheared[v, 2])
-    centroid[:] = centre
+    for i in range(3):
+        centroid[i] = centre[i]
     if zmin >= 0.0:
         return 0.0, -zmin
     if zmax <= 0.0:
         return size[0] * size[1] * size[2], -zmin
-    acc = np.zeros(4)
-    ab = np.empty(3)
-    ac = np.empty(3)
+    acc0 = acc1 = acc2 = acc3 = 0.0
     for f in range(12):
         tri = (sheared[_UNIT_BOX_FACES[f, 0]], sheared[_UNIT_BOX_FACES[f, 1]],
                sheared[_UNIT_BOX_FACES[f, 2]])
@@ -115,9 +125,12 @@ def submerged_box(centre, rotation, size, zeta0, slope_x, slope_y, centroid):
         for j in range(3):
             if tri[j][2] <= 0.0:
                 nb += 1
+        if nb == 0:
+            continue
         if nb == 3:
-            _add_triangle_moments(tri[0], tri[1], tri[2], acc)
-        elif nb > 0:
+            m = _triangle_moments(tri[0], tri[1], tri[2])
+            acc0, acc1, acc2, acc3 = acc0 + m[0], acc1 + m[1], acc2 + m[2], acc3 + m[3]
+        else:
             odd = 0  # the vertex alone on its side
             for j in range(3):
                 below = tri[j][2] <= 0.0
@@ -125,19 +138,23 @@ def submerged_box(centre, rotation, size, zeta0, slope_x, slope_y, centroid):
                     odd = j
             a, b, c = tri[odd], tri[(odd + 1) % 3], tri[(odd + 2) % 3]
             fb, fc = a[2] / (a[2] - b[2]), a[2] / (a[2] - c[2])
-            for k in range(3):
-                ab[k] = a[k] + (b[k] - a[k]) * fb
-                ac[k] = a[k] + (c[k] - a[k]) * fc
+            ab = (a[0] + (b[0] - a[0]) * fb, a[1] + (b[1] - a[1]) * fb,
+                  a[2] + (b[2] - a[2]) * fb)
+            ac = (a[0] + (c[0] - a[0]) * fc, a[1] + (c[1] - a[1]) * fc,
+                  a[2] + (c[2] - a[2]) * fc)
             if nb == 1:
-                _add_triangle_moments(a, ab, ac, acc)
+                m = _triangle_moments((a[0], a[1], a[2]), ab, ac)
+                acc0, acc1, acc2, acc3 = acc0 + m[0], acc1 + m[1], acc2 + m[2], acc3 + m[3]
             else:
-                _add_triangle_moments(ab, b, c, acc)
-                _add_triangle_moments(ab, c, ac, acc)
-    volume = acc[0]
+                m = _triangle_moments(ab, (b[0], b[1], b[2]), (c[0], c[1], c[2]))
+                acc0, acc1, acc2, acc3 = acc0 + m[0], acc1 + m[1], acc2 + m[2], acc3 + m[3]
+                m = _triangle_moments(ab, (c[0], c[1], c[2]), ac)
+                acc0, acc1, acc2, acc3 = acc0 + m[0], acc1 + m[1], acc2 + m[2], acc3 + m[3]
+    volume = acc0
     if volume <= 0.0:
         return 0.0, -zmin
-    centroid[0], centroid[1] = acc[1] / volume, acc[2] / volume
-    centroid[2] = acc[3] / volume + zeta0 + slope_x * (centroid[0] - centre[0]) + slope_y * (
+    centroid[0], centroid[1] = acc1 / volume, acc2 / volume
+    centroid[2] = acc3 / volume + zeta0 + slope_x * (centroid[0] - centre[0]) + slope_y * (
         centroid[1] - centre[1])
     return volume, -zmin
 
@@ -149,40 +166,49 @@ def box_submergence(centre: np.ndarray, rotation: np.ndarray, size: np.ndarray, 
     size = np.asarray(size, float)
     centroid = np.empty(3)
     volume, lowest = submerged_box(np.asarray(centre, float), np.asarray(rotation, float), size,
-                                   float(zeta0), float(slope[0]), float(slope[1]), centroid)
+                                   float(zeta0), float(slope[0]), float(slope[1]), centroid,
+                                   geometry_work())
     return Submergence(volume, centroid, min(volume / float(np.prod(size)), 1.0), lowest)
 
 
-@cached_njit(inline="always")
-def _hull_area(px, py, count):
-    """Area of the convex hull of the points (px, py)[:count] (Andrew's monotone chain)."""
+@cached_njit(refcounts=False)
+def _hull_area(points, u, v, count, work):
+    """Area of the convex hull of the points' coordinates (u, v) (points (count, 3))
+    (Andrew's monotone chain); work (3 count, 3): their sorted copy, then the hull."""
     if count < 3:
         return 0.0
-    order = np.argsort(px[:count] + 1e-9 * py[:count])
-    xs, ys = px[:count][order], py[:count][order]
-    hull_x = np.empty(2 * count)
-    hull_y = np.empty(2 * count)
+    order = work[:count]  # (u, v, sort key), insertion-sorted by the key
+    for i in range(count):
+        x, y = points[i, u], points[i, v]
+        key = x + 1e-9 * y
+        j = i
+        while j > 0 and order[j - 1, 2] > key:
+            order[j, 0], order[j, 1], order[j, 2] = order[j - 1, 0], order[j - 1, 1], order[j - 1, 2]
+            j -= 1
+        order[j, 0], order[j, 1], order[j, 2] = x, y, key
+    hull = work[count:3 * count]
     k = 0
     for sweep in range(2):
         start = k
         for j in range(count):
             i = j if sweep == 0 else count - 1 - j
-            while k >= start + 2 and ((hull_x[k - 1] - hull_x[k - 2]) * (ys[i] - hull_y[k - 2])
-                                      - (hull_y[k - 1] - hull_y[k - 2]) * (xs[i] - hull_x[k - 2])
+            xi, yi = order[i, 0], order[i, 1]
+            while k >= start + 2 and ((hull[k - 1, 0] - hull[k - 2, 0]) * (yi - hull[k - 2, 1])
+                                      - (hull[k - 1, 1] - hull[k - 2, 1]) * (xi - hull[k - 2, 0])
                                       ) <= 0.0:
                 k -= 1
-            hull_x[k], hull_y[k] = xs[i], ys[i]
+            hull[k, 0], hull[k, 1] = xi, yi
             k += 1
         k -= 1  # the last point of a sweep is the first of the next
     area = 0.0
     for i in range(k):
         j = (i + 1) % k
-        area += hull_x[i] * hull_y[j] - hull_x[j] * hull_y[i]
+        area += hull[i, 0] * hull[j, 1] - hull[j, 0] * hull[i, 1]
     return 0.5 * abs(area)
 
 
-@cached_njit()
-def wetted_projected_areas(centre, rotation, size, zeta0, slope_x, slope_y, out):
+@cached_njit(refcounts=False)
+def wetted_projected_areas(centre, rotation, size, zeta0, slope_x, slope_y, out, work):
     """Projected areas (3,) m^2 of the part of the box below the local surface plane (the
     plane of ``submerged_box``) across each body axis: the convex submerged solid's vertices
     (the wet corners and the crossings of the plane on the 12 edges) projected on the plane
@@ -190,30 +216,35 @@ def wetted_projected_areas(centre, rotation, size, zeta0, slope_x, slope_y, out)
     bottom face across z, the wet height times the width across x and y.
 
     In body coordinates q the surface is g(q) = g0 + w . q = 0, wet where g < 0, with
-    g0 = c_z - zeta0 and w = R^T (-s_x, -s_y, 1). Into ``out`` (3,), which it returns.
+    g0 = c_z - zeta0 and w = R^T (-s_x, -s_y, 1). Into ``out`` (3,), which it returns;
+    work: geometry_work().
     """
-    half = 0.5 * size
-    w = np.empty(3)
-    for axis in range(3):
-        w[axis] = -slope_x * rotation[0, axis] - slope_y * rotation[1, axis] + rotation[2, axis]
+    w0 = -slope_x * rotation[0, 0] - slope_y * rotation[1, 0] + rotation[2, 0]
+    w1 = -slope_x * rotation[0, 1] - slope_y * rotation[1, 1] + rotation[2, 1]
+    w2 = -slope_x * rotation[0, 2] - slope_y * rotation[1, 2] + rotation[2, 2]
     g0 = centre[2] - zeta0
-    corners = np.empty((8, 3))
-    level = np.empty(8)
+    corners = work[:8]  # body coordinates, the level g in the third column's place below
+    level = work[8:16, 0]
     wet_corners = 0
     for n in range(8):
         for axis in range(3):
-            corners[n, axis] = half[axis] if (n >> (2 - axis)) & 1 else -half[axis]
-        level[n] = g0 + w[0] * corners[n, 0] + w[1] * corners[n, 1] + w[2] * corners[n, 2]
+            half = 0.5 * size[axis]
+            corners[n, axis] = half if (n >> (2 - axis)) & 1 else -half
+        level[n] = g0 + w0 * corners[n, 0] + w1 * corners[n, 1] + w2 * corners[n, 2]
         if level[n] < 0.0:
             wet_corners += 1
     if wet_corners == 8:  # all under: the faces themselves
         out[0], out[1], out[2] = size[1] * size[2], size[0] * size[2], size[0] * size[1]
         return out
-    points = np.empty((20, 3))
+    out[:] = 0.0
+    if wet_corners == 0:
+        return out
+    points = work[16:36]
     count = 0
     for n in range(8):
         if level[n] < 0.0:
-            points[count] = corners[n]
+            for axis in range(3):
+                points[count, axis] = corners[n, axis]
             count += 1
     for n in range(8):  # the 12 edges: corner pairs differing in one coordinate bit
         for bit in (4, 2, 1):
@@ -222,18 +253,16 @@ def wetted_projected_areas(centre, rotation, size, zeta0, slope_x, slope_y, out)
                 continue
             if (level[n] < 0.0) != (level[m] < 0.0):
                 t = level[n] / (level[n] - level[m])
-                points[count] = corners[n] + t * (corners[m] - corners[n])
+                for axis in range(3):
+                    points[count, axis] = corners[n, axis] + t * (corners[m, axis]
+                                                                  - corners[n, axis])
                 count += 1
-    out[:] = 0.0
-    if count == 0:
-        return out
     for axis in range(3):
-        u, v = (axis + 1) % 3, (axis + 2) % 3
-        out[axis] = _hull_area(points[:, u].copy(), points[:, v].copy(), count)
+        out[axis] = _hull_area(points, (axis + 1) % 3, (axis + 2) % 3, count, work[36:])
     return out
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def drag_force(rho, coefficients, areas, fraction, relative_velocity, rotation, out):
     """Quadratic drag (3,) world, per body axis: 1/2 rho C_d,i A_i f |v_r,i| v_r,i; into
     ``out`` (3,), which it returns.
@@ -257,7 +286,7 @@ def _axis_drag(rho, coefficients, areas, fraction, relative_velocity, rotation, 
     return 0.5 * rho * coefficients[i] * areas[i] * fraction * abs(vb) * vb
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def wave_inertia_force(rho, added_mass_coefficient, submerged_volume, fluid_acceleration,
                        out):
     """Froude-Krylov + diffraction force (3,): rho V_sub (1 + C_a) du/dt (paper eq. 6, the
@@ -269,7 +298,7 @@ def wave_inertia_force(rho, added_mass_coefficient, submerged_volume, fluid_acce
     return out
 
 
-@cached_njit()
+@cached_njit(refcounts=False)
 def splash_forces(rho, slamming_coefficient, exit_coefficient, bottom_area,
                   relative_vertical_velocity, lowest_depth, slam_depth):
     """(slamming, exit) vertical forces (N, upwards positive) while the lowest point is between
