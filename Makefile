@@ -32,7 +32,7 @@ demo: install
 	$(BIN)/seamujoco run scenarios/quick.toml --out $(OUT)/quick --force
 
 test: install
-	$(BIN)/python -m pytest -q $(PYTEST_ARGS)
+	$(BIN)/python -m pytest -q -n 2 $(PYTEST_ARGS)
 
 clean:
 	rm -rf $(VENV) $(OUT) .pytest_cache .ruff_cache
