@@ -34,6 +34,9 @@ class Recorder:
             columns["crane"] = (*columns["crane"], stepping.STROKE_COLUMN)
         self.columns = {name: ["time_s", *names] for name, names in columns.items()}
         self._widths = [len(names) for names in columns.values()]
+        crane = 1 + self._widths[0]  # the crane's first column in a row (the time first)
+        self._hook_columns = (crane + columns["crane"].index("hook_z_m"),
+                              crane + columns["crane"].index("hook_heave_m"))
         self._rows: list[np.ndarray] = []
         self.frames: list[np.ndarray] = []
         self.hook_start_z = None  # the hook's height at the first row, m
@@ -71,10 +74,10 @@ class Recorder:
         row = np.empty(1 + sum(self._widths))
         row[0] = sim.data.time
         self._record_kernel(*self._kernel, row[1:], *self._arrays)
-        crane = 1 + self._widths[0]  # the crane's first column in the row
         if self.hook_start_z is None:  # the hook's heave is its motion from the first row
-            self.hook_start_z = row[crane + 8]
-            row[crane + 9] = row[crane + 8] - self.hook_start_z + operator.reference_travel
+            z, heave = self._hook_columns
+            self.hook_start_z = row[z]
+            row[heave] = row[z] - self.hook_start_z + operator.reference_travel
         if not math.isfinite(row.sum()):
             first = int(np.flatnonzero(~np.isfinite(row))[0]) - 1
             for name, width in zip(self.columns, self._widths, strict=True):

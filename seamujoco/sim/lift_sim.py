@@ -133,9 +133,6 @@ class LiftLoads:
         self.length = lift.wire_length(model, self.h, params)
         self._follow_length()
         self.compensator = None  # (qpos address, dof address, charge N) of a passive one
-        self._channel_names = None  # channels(): made at its first call
-        self._payload_qpos = int(model.jnt_qposadr[model.body_jntadr[h.payload]])
-        self._sling_sensors = np.array(h.sling_sensors)
         self.end_stop_steps = 0  # steps begun with it on an end stop
         if params.compensator is not None:
             joint = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "compensator_stroke")
@@ -224,37 +221,34 @@ class LiftLoads:
         (the loads of the step just taken), a passive compensator's stroke (m below
         mid-stroke), crane tip position."""
         m, d, h, o = self.model, self.data, self.h, self.out
-        if self._channel_names is None:
-            self._channel_names = (
-                "wire_tension_N", *(f"sling_{i + 1}_tension_N" for i in range(lift.SLINGS)),
-                *(f"payload_{axis}_m" for axis in "xyz"),
-                *(f"payload_v{axis}_m_s" for axis in "xyz"),
-                *(f"payload_{k}" for k in ("qw", "qx", "qy", "qz")),
-                "payload_depth_m", "submerged_fraction", "buoyancy_N",
-                *(f"{name}_force_{axis}_N" for name in ("wave", "drag") for axis in "xyz"),
-                *(f"added_mass_force_{axis}_N" for axis in "xyz"),
-                "slamming_force_N", "exit_force_N",
-                *(("compensator_stroke_m",) if self.compensator is not None else ()),
-                *(f"crane_tip_{axis}_m" for axis in "xyz"))
-        q = self._payload_qpos
-        dof = h.payload_dof
-        added = -o[_OUT["added_mass_kg"]] * d.qacc[dof:dof + 3]
-        values = [lift.wire_tension(d, h), *d.sensordata[self._sling_sensors].tolist(),
-                  *d.qpos[q:q + 3].tolist(), *d.qvel[dof:dof + 3].tolist(),
-                  *d.qpos[q + 3:q + 7].tolist(), *o[_RECORDED_OUTPUTS].tolist(),
-                  *added.tolist(), float(o[_OUT["slamming_N"]]), float(o[_OUT["exit_N"]])]
+        q = m.jnt_qposadr[m.body_jntadr[h.payload]]
+        out = {"wire_tension_N": lift.wire_tension(d, h)}
+        for i, adr in enumerate(h.sling_sensors):
+            out[f"sling_{i + 1}_tension_N"] = float(d.sensordata[adr])
+        for axis, v in zip("xyz", d.qpos[q:q + 3], strict=True):
+            out[f"payload_{axis}_m"] = float(v)
+        for axis, v in zip("xyz", d.qvel[h.payload_dof:h.payload_dof + 3], strict=True):
+            out[f"payload_v{axis}_m_s"] = float(v)
+        for k, v in zip(("qw", "qx", "qy", "qz"), d.qpos[q + 3:q + 7], strict=True):
+            out[f"payload_{k}"] = float(v)
+        ix = _lift_kernel.OUTPUT_INDEX
+        out["payload_depth_m"] = float(o[ix["depth_m"]])
+        out["submerged_fraction"] = float(o[ix["submerged_fraction"]])
+        out["buoyancy_N"] = float(o[ix["buoyancy_N"]])
+        for name in ("wave", "drag"):
+            for axis in "xyz":
+                out[f"{name}_force_{axis}_N"] = float(o[ix[f"{name}_{axis}_N"]])
+        added = -o[ix["added_mass_kg"]] * d.qacc[h.payload_dof:h.payload_dof + 3]
+        for axis, v in zip("xyz", added, strict=True):
+            out[f"added_mass_force_{axis}_N"] = float(v)
+        out["slamming_force_N"] = float(o[ix["slamming_N"]])
+        out["exit_force_N"] = float(o[ix["exit_N"]])
         if self.compensator is not None:
-            values.append(float(d.qpos[self.compensator[0]]))
+            out["compensator_stroke_m"] = float(d.qpos[self.compensator[0]])
         mujoco.mj_kinematics(m, d)  # the tip where it is now, not at the step's start
-        values += d.site_xpos[h.tip_site].tolist()
-        return dict(zip(self._channel_names, values, strict=True))
-
-
-_OUT = _lift_kernel.OUTPUT_INDEX
-# the lift kernel's outputs recorded as they are, in the channels' order
-_RECORDED_OUTPUTS = np.array([_OUT[name] for name in (
-    "depth_m", "submerged_fraction", "buoyancy_N", "wave_x_N", "wave_y_N", "wave_z_N",
-    "drag_x_N", "drag_y_N", "drag_z_N")])
+        for axis, v in zip("xyz", d.site_xpos[h.tip_site], strict=True):
+            out[f"crane_tip_{axis}_m"] = float(v)
+        return out
 
 
 def winch(model, data, loads: LiftLoads, speed: float) -> None:
