@@ -1,8 +1,14 @@
 import signal
 
-# SIGTERM ends the command as Ctrl-C does from here on (the command line installs its own
-# handler once it is imported); before this line Python's default ends the process
-signal.signal(signal.SIGTERM, signal.default_int_handler)
+from seamujoco.interrupt import Interrupt
+
+# Ctrl-C and SIGTERM end the command from here on (before this line Python's defaults end
+# the process). Held while a module is imported (seamujoco.interrupt): Python's own SIGINT
+# handler raised into the command line's imports, where an import lock's callback could
+# swallow it and the run went on to complete. The command line keeps this handler.
+_early = Interrupt()
+signal.signal(signal.SIGINT, _early)
+signal.signal(signal.SIGTERM, _early)
 
 try:
     from seamujoco.cli import main

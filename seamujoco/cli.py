@@ -510,7 +510,8 @@ def one_line(text: str) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     previous = {}
-    handler = Interrupt()
+    installed = signal.getsignal(signal.SIGINT)  # python -m seamujoco's, from its first line
+    handler = installed if isinstance(installed, Interrupt) else Interrupt()
     try:
         if threading.current_thread() is threading.main_thread():
             # SIGTERM ends a command as Ctrl-C does ("interrupted", exit 130); a run and a
