@@ -64,16 +64,21 @@ def _exp_nonpositive(x, pow2_neg):
 
 
 @cached_njit(refcounts=False, fastmath={"contract"})
+def cosine_series(t, omega, phase, out):
+    """out_m = cos(omega_m t + phi_m) for the M terms of a gust series, in one vectorised
+    pass; out (>= M,)."""
+    for m in range(omega.shape[0]):
+        _, out[m] = _sincos(omega[m] * t + phase[m])
+
+
+@cached_njit(refcounts=False, fastmath={"contract"})
 def cosine_sum(t, amplitude, omega, phase, scratch):
     """sum_m a_m cos(omega_m t + phi_m) over M terms (a gust series); scratch (>= M,).
 
-    The cosines are taken in one vectorised pass into scratch, then summed in eight
-    interleaved partial sums: a single running sum is one chain of dependent additions,
-    eight times slower."""
-    n = amplitude.shape[0]
-    for m in range(n):
-        _, scratch[m] = _sincos(omega[m] * t + phase[m])
-    return dot(amplitude, scratch, n)
+    The cosines are taken first (cosine_series), then summed in eight interleaved partial
+    sums: a single running sum is one chain of dependent additions, eight times slower."""
+    cosine_series(t, omega, phase, scratch)
+    return dot(amplitude, scratch, amplitude.shape[0])
 
 
 @njit(inline="always")

@@ -66,9 +66,8 @@ def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gus
     # (its third row is R's)
     roll = math.atan2(rot[2, 1], rot[2, 2])
     pitch = -math.asin(max(-1.0, min(1.0, rot[2, 0])))
-    th = tau  # the loads are summed in place
-    for j in range(6):
-        th[j] = 0.0
+    for j in range(6):  # the loads are summed in place
+        tau[j] = 0.0
     mode = p[23]
     # wave drift (seamujoco.hydro.hull_loads): the mean sum a_i^2 D_i, or with the slow
     # drift Re(P conj(Q)), P = sum a_i D_i e^{i theta_i}, Q = sum a_j e^{i theta_j}
@@ -82,7 +81,7 @@ def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gus
                          - waves[4, i])
         a = waves[0, i]
         for j in range(6):
-            th[j] += a * (xre[i, j] * sn + xim[i, j] * cs)
+            tau[j] += a * (xre[i, j] * sn + xim[i, j] * cs)
         if mode == 1.0:
             second0 += a * a * drift[i, 0]
             second1 += a * a * drift[i, 1]
@@ -100,34 +99,34 @@ def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gus
         second0 = pc0 * qc + ps0 * qs
         second1 = pc1 * qc + ps1 * qs
         second2 = pc2 * qc + ps2 * qs
-    th[0] += second0
-    th[1] += second1
-    th[5] += second2
+    tau[0] += second0
+    tau[1] += second1
+    tau[5] += second2
     # waterplane stiffness about the calm waterline
     z = pos[2]
     for r, j in ((0, 2), (1, 3), (2, 4)):
-        th[j] -= kwp[r, 0] * z + kwp[r, 1] * roll + kwp[r, 2] * pitch
+        tau[j] -= kwp[r, 0] * z + kwp[r, 1] * roll + kwp[r, 2] * pitch
     # wind and current relative to the hull, in seakeeping axes
     speed = p[7] + cosine_sum(t, gust[0], gust[1], gust[2], scratch)
     wx, wy = speed * math.cos(p[8]), speed * math.sin(p[8])
     fx, fy, mz = _flow(p[9], c * wx + s * wy - nu[0], -s * wx + c * wy - nu[1], p[10], p[11],
                        p[6], p[12], p[13], p[14], wind_table)
-    th[0] += fx
-    th[1] += fy
-    th[5] += mz
+    tau[0] += fx
+    tau[1] += fy
+    tau[5] += mz
     ux, uy = p[15], p[16]
     fx, fy, mz = _flow(p[17], c * ux + s * uy - nu[0], -s * ux + c * uy - nu[1], p[18], p[19],
                        p[6], p[20], p[21], p[22], current_table)
-    th[0] += fx
-    th[1] += fy
-    th[5] += mz
+    tau[0] += fx
+    tau[1] += fy
+    tau[5] += mz
     # buoyancy rho g V upwards at the body-fixed centre of buoyancy (lever R_rel r_B)
     rx = rot[0, 0] * p[1] + rot[0, 1] * p[2] + rot[0, 2] * p[3]  # R r_B in world axes
     ry = rot[1, 0] * p[1] + rot[1, 1] * p[2] + rot[1, 2] * p[3]
     lx, ly = c * rx + s * ry, -s * rx + c * ry
-    th[2] += p[0]
-    th[3] += ly * p[0]
-    th[4] -= lx * p[0]
+    tau[2] += p[0]
+    tau[3] += ly * p[0]
+    tau[4] -= lx * p[0]
     # radiation memory, then the state update with this step's velocity
     n = state.shape[0]
     for j in range(6):

@@ -20,7 +20,13 @@ import math
 import numpy as np
 
 from seamujoco._compiled import cached_njit
-from seamujoco.environment._airy_kernels import _sincos, dot, kinematics_kernel, kinematics_scratch
+from seamujoco.environment._airy_kernels import (
+    _sincos,
+    cosine_series,
+    dot,
+    kinematics_kernel,
+    kinematics_scratch,
+)
 from seamujoco.hydro.payload import (
     drag_force,
     geometry_work,
@@ -154,8 +160,7 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     points[n_wire + 1, 2] = xpos[hook, 2]
     kinematics_kernel(points, t, amp, omega, kx, ky, kw, phase, p[3], p[4] > 0.5, rho * g,
                       zeta, vel, accw, pres, kinematics_work)
-    for m in range(gust.shape[1]):
-        _, series[m] = _sincos(gust[0, m] * t + gust[1, m])
+    cosine_series(t, gust[0], gust[1], series)
     wcos, wsin = p[20], p[21]
     z0, dzc, dzw = p[23], p[24], p[25]
 

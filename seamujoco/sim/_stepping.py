@@ -1,18 +1,20 @@
-"""Compiled stepping: the run's per-step extremes, and many physics steps of the vessel with
-its lift in one compiled call (``advance_kernel``), with MuJoCo's own C functions called by
-address.
+"""Compiled stepping: the run's per-step extremes, a record's row, and many physics steps of
+the vessel with its lift in one compiled call (``advance_kernel``), with MuJoCo's own C
+functions called by address.
 
-Between two control instants nothing the Python loop does changes but the state: the DP's
-command, the winch's speed and the schedule are fixed, so the steps can run in compiled code,
-in the same order and with the same arithmetic as ``seamujoco.sim.runner`` runs them one by
-one (outputs identical to the bit). The run leaves this path wherever a step needs Python: a
-control instant, a record, a pending event, a winch speeding up or at its limits, a heave
-compensator, the build-up ramp, a heading turned enough for the excitation to be looked up
-again, a payload near anything it could touch (MuJoCo's contacts are read in Python).
+From one control instant to the next nothing the Python loop does changes but the state: the
+DP's command, the winch's speed and the schedule are fixed, so the steps can run in compiled
+code, in the same order and with the same arithmetic as ``seamujoco.sim.runner`` runs them
+one by one (outputs identical to the bit). The run leaves this path wherever a step needs
+Python: the next control instant or record, a pending event, a winch speeding up or at its
+limits, a heave compensator, the build-up ramp, a heading turned enough for the excitation to
+be looked up again, a payload near anything it could touch (MuJoCo's contacts are read in
+Python).
 
-MuJoCo's ``mj_step1``, ``mj_factorM`` and ``mj_step2`` are called through their addresses in
-the library the ``mujoco`` package loaded, passed as integers, so that the compiled code is
-cached on disk like every other kernel (an address baked in would change with each process).
+MuJoCo's ``mj_step1``, ``mj_factorM``, ``mj_step2`` and ``mj_kinematics`` are called through
+their addresses in the library the ``mujoco`` package loaded, passed as integers, so that the
+compiled code is cached on disk like every other kernel (an address baked in would change
+with each process).
 """
 
 from __future__ import annotations
@@ -91,6 +93,13 @@ def extremes_kernel(state, tension, s0, s1, s2, s3, slam, leave, fraction, dt, t
         state[EXIT] = leave
     if 0.0 < fraction < 1.0:
         state[SPLASH_TIME] += dt
+
+
+@cached_njit(refcounts=False, inline="always")
+def _wire_tension(sensordata, wire_sensor, qfrc_applied, top_dof, top_weight):
+    """seamujoco.model.lift.wire_tension in compiled code: the top segment's limit force less
+    the winch's share of its damper, plus the top links' weight (N)."""
+    return sensordata[wire_sensor] - qfrc_applied[top_dof] + top_weight
 
 
 @cached_njit(refcounts=False)
@@ -186,7 +195,7 @@ def record_kernel(kinematics, model, data, row, qpos, qvel, qacc, sensordata, qf
     wire length, payout speed, winch command, reference travel and hook start height (m,
     m/s) and the top links' weight (N); lift_at (12,) the lift kernel's outputs in the
     payload's columns: depth, fraction, buoyancy, wave and drag xyz, added mass (kg),
-    slamming, exit. Returns the number of values written."""
+    slamming, exit."""
     _call(kinematics, model, data)
     q = at[VESSEL_QPOS]
     w, x, y, z = qpos[q + 3], qpos[q + 4], qpos[q + 5], qpos[q + 6]
@@ -206,7 +215,8 @@ def record_kernel(kinematics, model, data, row, qpos, qvel, qacc, sensordata, qf
     row[8] = wrap_pi(-yaw) * _DEGREES
     # the crane
     tip, hook = at[TIP_SITE], at[HOOK_BODY]
-    tension = (sensordata[at[WIRE_SENSOR]] - qfrc_applied[at[TOP_DOF]] + values[TOP_WEIGHT])
+    tension = _wire_tension(sensordata, at[WIRE_SENSOR], qfrc_applied, at[TOP_DOF],
+                            values[TOP_WEIGHT])
     row[9], row[10] = qpos[at[SLEW_QPOS]] * _DEGREES, qpos[at[LUFF_QPOS]] * _DEGREES
     row[11], row[12], row[13] = site_xpos[tip, 0], site_xpos[tip, 1], site_xpos[tip, 2]
     row[14], row[15], row[16] = values[WIRE_LENGTH], values[PAYOUT_SPEED], values[WINCH_COMMAND]
@@ -235,7 +245,6 @@ def record_kernel(kinematics, model, data, row, qpos, qvel, qacc, sensordata, qf
         row[n + i] = -lift_out[lift_at[9]] * qacc[v + i]
     n += 3
     row[n], row[n + 1] = lift_out[lift_at[10]], lift_out[lift_at[11]]
-    return n + 2
 
 
 # why advance_kernel stopped before its n steps
@@ -249,7 +258,7 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
     control instants (seamujoco.sim.runner), returning (steps taken, why it stopped, the
     time after them).
 
-    functions: addresses of mj_step1, mj_factorM, mj_step2; model, data: the MjModel's and
+    functions: mujoco_functions() (the last, mj_kinematics, unused); model, data: the MjModel's and
     MjData's addresses. heading: (slow, x_heading (1,), step): stop before a step once the
     seakeeping frame's heading has turned by ``step`` from where the excitation was looked
     up. thrusters: (on, force, command, decay, load, body_external) for
@@ -308,8 +317,7 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
         if still:
             return i, AT_REST, t
         if t >= statistics_from:
-            # seamujoco.model.lift.wire_tension, which the Python steps call
-            tension = sensors[wire_sensor] - qfrc_applied[top_dof] + top_weight[0]
+            tension = _wire_tension(sensors, wire_sensor, qfrc_applied, top_dof, top_weight[0])
             extremes_kernel(state, tension, sensors[sling_sensors[0]],
                             sensors[sling_sensors[1]], sensors[sling_sensors[2]],
                             sensors[sling_sensors[3]], out[slam_at], out[exit_at],
