@@ -401,8 +401,9 @@ def run(scenario: Scenario, out_dir, *, force: bool = False, progress: bool | No
 
 
 class _CompiledSteps:
-    """The steps between two control instants in one compiled call
-    (seamujoco.sim._stepping.advance_kernel) wherever they need nothing of Python: no
+    """The steps from a control instant (its controller run) to the next instant or record in
+    one compiled call (seamujoco.sim._stepping.advance_kernel) wherever they need nothing of
+    Python: no
     pending event, the winch at its commanded speed, no heave compensator, the build-up
     over, the servos at rest, and the payload clear of everything it can touch (the contacts
     are read in Python)."""
