@@ -403,10 +403,9 @@ def run(scenario: Scenario, out_dir, *, force: bool = False, progress: bool | No
 class _CompiledSteps:
     """The steps from a control instant (its controller run) to the next instant or record in
     one compiled call (seamujoco.sim._stepping.advance_kernel) wherever they need nothing of
-    Python: no
-    pending event, the winch at its commanded speed, no heave compensator, the build-up
-    over, the servos at rest, and the payload clear of everything it can touch (the contacts
-    are read in Python)."""
+    Python: no pending event, the winch at its commanded speed, no heave compensator, the
+    build-up over, the servos at rest, and the payload clear of everything it can touch (the
+    contacts are read in Python)."""
 
     CLEARANCE = 1.0  # m between the payload and a geom it collides with (0.1 s at 10 m/s)
 
