@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from numba import njit
 from numpy.testing import assert_allclose
 
 from seamujoco import Environment
@@ -48,19 +49,40 @@ def test_wavenumber_limits():
 
 
 # ---- the kernel's sin, cos and exp ----------------------------------------------------------
-@given(x=st.floats(-2e5, 2e5))
-@settings(max_examples=500, deadline=None)
-def test_kernel_sincos_is_accurate(x):
-    s, c = _airy_kernels._sincos.py_func(x)
-    assert s == pytest.approx(math.sin(x), abs=2e-16 * max(1.0, abs(x) / 1e3))
-    assert c == pytest.approx(math.cos(x), abs=2e-16 * max(1.0, abs(x) / 1e3))
+@njit(fastmath={"contract"})  # the kernels' own flags, in a loop that vectorises as theirs do
+def _sincos_exp_of(x, sines, cosines, exps):
+    for i in range(x.shape[0]):
+        sines[i], cosines[i] = _airy_kernels._sincos(x[i])
+        exps[i] = _airy_kernels._exp_nonpositive(-abs(x[i]))
 
 
-@given(x=st.floats(-700.0, 0.0))
-@settings(max_examples=500, deadline=None)
-def test_kernel_exp_is_accurate(x):
-    e = _airy_kernels._exp_nonpositive.py_func(x, _airy_kernels._POW2_NEG)
-    assert e == pytest.approx(math.exp(x), rel=3e-16)
+def _kernel_functions(x):
+    x = np.ascontiguousarray(x, dtype=float)
+    sines, cosines, exps = np.empty_like(x), np.empty_like(x), np.empty_like(x)
+    _sincos_exp_of(x, sines, cosines, exps)
+    return sines, cosines, exps
+
+
+def test_kernel_sincos_and_exp_are_accurate():
+    rng = np.random.default_rng(7)
+    quarter = np.arange(-40000, 40000) * (math.pi / 4)  # the rounding's ties and the quadrants
+    x = np.concatenate([rng.uniform(-2e5, 2e5, 200_000), rng.uniform(-10, 10, 100_000),
+                        quarter, np.nextafter(quarter, np.inf), np.nextafter(quarter, -np.inf),
+                        [0.0, -0.0, 1e-300, 5e-324, 700.0, 699.9]])
+    sines, cosines, exps = _kernel_functions(x)
+    # within two units in the last place of a value in [0.5, 1) (2.2e-16) for |x| up to 2e5:
+    # the three-part reduction keeps r exact that far
+    assert np.max(np.abs(sines - np.sin(x))) <= 2.3e-16
+    assert np.max(np.abs(cosines - np.cos(x))) <= 2.3e-16
+    near = np.abs(x) <= 700.0
+    exact = np.exp(-np.abs(x[near]))
+    assert np.all(np.abs(exps[near] - exact) <= 2 * np.spacing(exact))  # two units in the last place
+
+
+def test_kernel_exp_clamps_what_it_is_not_for():
+    _, _, exps = _kernel_functions([800.0, 1e308, np.inf, np.nan])
+    assert np.all(exps == math.exp(-700.0))  # e^-700 below its range and for NaN: never a NaN
+    assert _kernel_functions([0.0])[2][0] == 1.0
 
 
 # ---- regular waves: closed forms ------------------------------------------------------------

@@ -199,22 +199,27 @@ class WaveField:
         self.g = float(g)
         self.stretching = stretching
         c = components
-        self._args = (c.amplitude, c.omega, c.kx, c.ky, c.wavenumber, c.phase)
-        self._scratch: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        # the rows of _airy_kernels.WAVE_ROWS
+        self._waves = np.array([c.amplitude, c.omega, c.kx, c.ky, c.wavenumber, c.phase])
+        self._scratch: dict[int, np.ndarray] = {}
+        self._wheeler = stretching == "wheeler"
+        self._rho_g = self.rho * self.g
         self.build_up = float(build_up)
 
-    def _amplitude(self, t: float) -> np.ndarray:
-        """The components' amplitudes at time t: ramped during the build-up."""
+    def _waves_at(self, t: float) -> np.ndarray:
+        """The components (_airy_kernels.WAVE_ROWS) at time t: amplitudes ramped during the
+        build-up."""
         if t < self.build_up:
-            return self._args[0] * build_up_factor(t, self.build_up)
-        return self._args[0]
+            waves = self._waves.copy()
+            waves[0] *= build_up_factor(t, self.build_up)
+            return waves
+        return self._waves
 
     def elevation(self, x: np.ndarray, y: np.ndarray, t: float) -> np.ndarray:
         """Surface elevation zeta(x, y, t) in m; x and y broadcast to any common shape."""
         xb, yb = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         out = np.empty(xb.size)
-        _, w, kx, ky, _, eps = self._args
-        a = self._amplitude(t)
+        a, w, kx, ky, _, eps = self._waves_at(t)
         _airy_kernels.elevation_kernel(
             np.ascontiguousarray(xb).ravel(), np.ascontiguousarray(yb).ravel(), float(t),
             a, w, kx, ky, eps, out,
@@ -247,17 +252,10 @@ class WaveField:
             k = len(self.components)
             scratch = _airy_kernels.kinematics_scratch(k, n)
             self._scratch = {n: scratch}
-        zeta = np.empty(n)
-        vel = np.empty((3, n))
-        acc = np.empty((3, n))
-        pres = np.empty(n)
-        _, w, kx, ky, k, eps = self._args
-        a = self._amplitude(t)
-        _airy_kernels.kinematics_kernel(
-            pts, float(t), a, w, kx, ky, k, eps, self.depth, self.stretching == "wheeler",
-            self.rho * self.g, zeta, vel, acc, pres, scratch,
-        )
-        return zeta, vel.T, acc.T, pres
+        out = np.empty((8, n))  # the rows of _airy_kernels.KINEMATICS_ROWS
+        _airy_kernels.kinematics_kernel(pts, float(t), self._waves_at(t), self.depth,
+                                        self._wheeler, self._rho_g, out, scratch)
+        return out[0], out[1:4].T, out[4:7].T, out[7]
 
     def kinematics(self, points: np.ndarray, t: float) -> Kinematics:
         """Particle velocity (N, 3), acceleration (N, 3) and dynamic pressure (N,)."""

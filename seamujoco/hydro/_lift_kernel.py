@@ -96,13 +96,13 @@ def _wind_speed(mean, amp, series, dz, z):
 def lift_workspace(wire_links: int, components: int, gust_terms: int) -> tuple:
     """The working arrays of lift_loads_kernel (its last argument), made once: the wire
     links, the payload's centre of buoyancy and the hook as points (P, 3); the sea's
-    elevation (P,), velocity and acceleration (3, P), pressure (P,) and working space there;
+    elevation, velocity, acceleration and pressure (8, P) (kinematics_kernel's out) and
+    working space there;
     the gust series (M,); the centre of buoyancy (3,); six vectors (6, 3) for the payload's
     relative flow, its areas, its drag coefficients in air, its wave and drag forces and its
     wetted areas; the box geometry's working array (seamujoco.hydro.payload.geometry_work)."""
     points = wire_links + 2
-    return (np.empty((points, 3)), np.empty(points), np.empty((3, points)),
-            np.empty((3, points)), np.empty(points), kinematics_scratch(components, points),
+    return (np.empty((points, 3)), np.empty((8, points)), kinematics_scratch(components, points),
             np.empty(gust_terms), np.empty(3), np.empty((6, 3)), geometry_work())
 
 
@@ -129,7 +129,7 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     rootid = body_rootid, qpos (nq,)); work: lift_workspace's arrays.
     """
     rho, rho_air, g = p[0], p[1], p[2]
-    amp, omega, kx, ky, kw, phase = waves[0], waves[1], waves[2], waves[3], waves[4], waves[5]
+    amp, omega, kx, ky, phase = waves[0], waves[1], waves[2], waves[3], waves[5]
     n_wire = wire.shape[0]
 
     # ---- surface plane at the payload's centre: elevation and its slopes -----------------
@@ -142,7 +142,8 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
         sy -= amp[j] * ky[j] * c
 
     # ---- submerged part of the tilted box under that plane (exact clipping) --------------
-    points, zeta, vel, accw, pres, kinematics_work, series, centroid, vectors, geometry = work
+    points, sea, kinematics_work, series, centroid, vectors, geometry = work
+    zeta, vel, accw = sea[0], sea[1:4], sea[4:7]
     rot = xmat[payload].reshape(3, 3)
     size = p[5:8]
     volume, lowest = submerged_box(xpos[payload], rot, size, zeta0, sx, sy, centroid,
@@ -158,8 +159,7 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     points[n_wire + 1, 0] = xpos[hook, 0]
     points[n_wire + 1, 1] = xpos[hook, 1]
     points[n_wire + 1, 2] = xpos[hook, 2]
-    kinematics_kernel(points, t, amp, omega, kx, ky, kw, phase, p[3], p[4] > 0.5, rho * g,
-                      zeta, vel, accw, pres, kinematics_work)
+    kinematics_kernel(points, t, waves, p[3], p[4] > 0.5, rho * g, sea, kinematics_work)
     cosine_series(t, gust[0], gust[1], series)
     wcos, wsin = p[20], p[21]
     z0, dzc, dzw = p[23], p[24], p[25]
