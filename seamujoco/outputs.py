@@ -284,7 +284,7 @@ def write(out_dir: Path, env, tables, summary_: dict, replay: dict, scenario: di
         "scenario_sha256": summary_.get("scenario_sha256", ""),
         "environment_fingerprint": env.fingerprint()})
     tmp = out_dir / "replay.npz.tmp.npz"
-    np.savez_compressed(tmp, **replay)
+    np.savez(tmp, **replay)  # compressed it is 10 % smaller and 20 times slower to write
     os.replace(tmp, out_dir / "replay.npz")
     if plots and tables.get("payload"):
         size = scenario.get("payload", {}).get("size_m")
