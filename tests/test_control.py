@@ -24,7 +24,7 @@ def test_allocation_reproduces_tau_exactly_when_no_thruster_saturates():
     rng = np.random.default_rng(0)
     for _ in range(20):
         tau = rng.uniform(-1, 1, 3) * np.array([40e3, 30e3, 3e5])
-        alloc.f = alloc.pseudo_inverse @ tau  # start from it: no rate limit active
+        alloc.f[:] = alloc.pseudo_inverse @ tau  # start from it: no rate limit active
         f, delivered, saturated = alloc.allocate(tau, 0.1)
         assert not saturated
         assert_allclose(delivered, tau, rtol=1e-10, atol=1e-6)

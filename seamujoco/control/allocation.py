@@ -84,10 +84,12 @@ class ThrustAllocator:
         self._max_squared = np.array([t.max_thrust**2 for t in thrusters])
         self._margin_scale = max(t.max_thrust for t in thrusters) ** 2
         self._rates = np.array([thrusters[i].rate for i in self.owner])
+        # within_limits_kernel's arguments after (f, f_prev, dt)
+        self.limits = (self._first, self._second, self._azimuth, self._max_squared,
+                       self._margin_scale, self._rates)
 
     def _within_limits(self, f, f_prev, dt) -> bool:
-        return within_limits_kernel(f, f_prev, dt, self._first, self._second, self._azimuth,
-                                    self._max_squared, self._margin_scale, self._rates)
+        return within_limits_kernel(f, f_prev, dt, *self.limits)
 
     def _rate_steps(self, dt):
         return self._rates * dt
@@ -127,7 +129,7 @@ class ThrustAllocator:
                               "jac": lambda x: self._margin_jacobian(x * scale) * scale}],
                 options={"maxiter": 100, "ftol": 1e-10})
             f = res.x * scale
-        self.f = f
+        self.f[:] = f  # in place: the compiled DP step (seamujoco.control.dp) holds it
         return f.copy(), self.b @ f, saturated
 
     def _margin_jacobian(self, f):

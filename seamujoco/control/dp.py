@@ -14,15 +14,16 @@ is bounded by the thrusters' capacity. Optional bias feed-forward tau_ff = -R^T 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from seamujoco._compiled import cached_njit, wrap_pi
-from seamujoco.control.allocation import ThrustAllocator
-from seamujoco.control.observer import PassiveObserver
-from seamujoco.control.reference import ReferenceModel
-from seamujoco.conventions import rotation_ned, wrap_angle
+from seamujoco.control.allocation import ThrustAllocator, within_limits_kernel
+from seamujoco.control.observer import PassiveObserver, observer_update_kernel
+from seamujoco.control.reference import ReferenceModel, reference_kernel
+from seamujoco.conventions import rotation_ned
 
 MODES = ("filtered", "measured", "off")
 
@@ -68,6 +69,89 @@ def pid_kernel(eta_d, vel_d, eta_hat, nu_hat, gains, integral, bias, feedforward
     tau[1] = -s * x + c * y
 
 
+# a control step's row (DPController.rows): its columns' start and the DPRecord field of each
+TIME, SET_POINT, ETA_D, ETA_HAT, NU_HAT, BIAS, TAU_COMMAND, TAU_DELIVERED, INTEGRAL = (
+    0, 1, 4, 7, 10, 13, 16, 19, 22)
+SATURATED, FORCES = 25, 26  # then the forces (n_f,) to the row's end
+REFERENCE_SUBSTEPS = 2  # explicit steps of the reference filter per control step
+
+
+@cached_njit()
+def dp_step_kernel(t, dt, y, set_point, use_reference, filtered, has_last, last_y, reference,
+                   observer, gains, integral, integral_limit, feedforward, tau, allocate,
+                   pseudo_inverse, b, f_prev, limits, row):
+    """One control step of DPController.update (not mode "off") into row (FORCES + n_f):
+    the reference filter, the observer (driven by the thrust delivered at the last step,
+    tau (3,), then set to this step's), the PID and the allocation by the pseudo-inverse,
+    the integral advanced within its limits. reference: ReferenceModel.arrays; observer:
+    (PassiveObserver.state, *PassiveObserver.matrices); limits: ThrustAllocator.limits;
+    allocate False: tau applied directly (n_f = 3). Returns True where the pseudo-inverse's
+    forces break a thruster's limit: the row then holds the step up to the PID's command,
+    and the caller allocates, records and leaves the integral and tau as they are."""
+    row[TIME] = t
+    for i in range(3):
+        row[SET_POINT + i] = set_point[i]
+    eta_d = row[ETA_D:ETA_D + 3]
+    if use_reference:
+        w, zeta, a_max, v_max, eta_ref, vel_ref, acc_ref = reference
+        reference_kernel(set_point, dt / REFERENCE_SUBSTEPS, REFERENCE_SUBSTEPS, w, zeta,
+                         a_max, v_max, eta_ref, vel_ref, acc_ref)
+        eta_d[:] = eta_ref
+        vel_d = vel_ref
+    else:  # the raw set-point (to see the regulator's own closed loop)
+        eta_d[:] = set_point
+        vel_d = np.zeros(3)
+    state, a_w, k1, k2, k3, k4, t_inv, mass_inv, damping = observer
+    observer_update_kernel(state, y, tau, dt, 1, a_w, k1, k2, k3, k4, t_inv, mass_inv,
+                           damping)
+    eta_hat, nu_hat = row[ETA_HAT:ETA_HAT + 3], row[NU_HAT:NU_HAT + 3]
+    if filtered:
+        eta_hat[:] = state[6:9]
+        nu_hat[:] = state[12:15]
+    else:  # no wave filter: the measurement and its finite difference, in body axes
+        eta_hat[:] = y
+        v0, v1, v2 = 0.0, 0.0, 0.0  # (y - y_last) / dt, NED
+        if has_last:
+            v0, v1 = (y[0] - last_y[0]) / dt, (y[1] - last_y[1]) / dt
+            v2 = wrap_pi(y[2] - last_y[2]) / dt
+        c, s = math.cos(y[2]), math.sin(y[2])
+        nu_hat[0] = c * v0 + s * v1  # R(psi)^T
+        nu_hat[1] = -s * v0 + c * v1
+        nu_hat[2] = v2
+    bias = row[BIAS:BIAS + 3]
+    bias[:] = state[9:12]
+    error = np.empty(3)
+    command = row[TAU_COMMAND:TAU_COMMAND + 3]
+    pid_kernel(eta_d, vel_d, eta_hat, nu_hat, gains, integral, bias, feedforward, error,
+               command)
+    forces = row[FORCES:]
+    delivered = row[TAU_DELIVERED:TAU_DELIVERED + 3]
+    if allocate:
+        for i in range(forces.shape[0]):
+            forces[i] = (pseudo_inverse[i, 0] * command[0] + pseudo_inverse[i, 1] * command[1]
+                         + pseudo_inverse[i, 2] * command[2])
+        first, second, azimuth, max_squared, margin_scale, rates = limits
+        if not within_limits_kernel(forces, f_prev, dt, first, second, azimuth, max_squared,
+                                    margin_scale, rates):
+            return True
+        f_prev[:] = forces
+        for i in range(3):
+            total = 0.0
+            for j in range(forces.shape[0]):
+                total += b[i, j] * forces[j]
+            delivered[i] = total
+    else:
+        forces[:] = command
+        delivered[:] = command
+    for i in range(3):
+        integral[i] = min(max(integral[i] + error[i] * dt, -integral_limit[i]),
+                          integral_limit[i])
+        tau[i] = delivered[i]
+        row[INTEGRAL + i] = integral[i]
+    row[SATURATED] = 0.0
+    return False
+
+
 @dataclass
 class DPRecord:
     """What the DP system did at one control step (NED / body FRD, SI)."""
@@ -106,7 +190,7 @@ class DPController:
     use_reference_model: bool = True
     allocator: ThrustAllocator | None = None
     set_point: np.ndarray | None = None
-    records: list = field(default_factory=list)
+    rows: list = field(default_factory=list)  # per control step, its row (dp_step_kernel)
 
     def __post_init__(self) -> None:
         if self.mode not in MODES:
@@ -123,6 +207,13 @@ class DPController:
         self.integral = np.zeros(3)
         self.tau = np.zeros(3)
         self._last_y = None
+        # dp_step_kernel's allocation arguments: allocate?, pseudo-inverse, B, f, limits
+        alloc = self.allocator
+        self._allocation = ((True, alloc.pseudo_inverse, alloc.b, alloc.f, alloc.limits)
+                            if alloc is not None else
+                            (False, np.eye(3), np.eye(3), np.zeros(3),
+                             (np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros(1, bool),
+                              np.zeros(1), 1.0, np.zeros(1))))
         capacity = (np.array([sum(t.max_thrust for t in self.allocator.thrusters)] * 2
                              + [sum(t.max_thrust * math.hypot(t.x, t.y)
                                     for t in self.allocator.thrusters)])
@@ -153,46 +244,58 @@ class DPController:
 
     def update(self, t: float, y: np.ndarray) -> np.ndarray:
         """One control step with the measured pose y (NED); returns the thrust forces (or tau
-        when applied directly) and records the step."""
+        when applied directly) and records the step (one compiled call, dp_step_kernel,
+        but where the thrusters saturate)."""
         dt = self.control_period
         y = np.asarray(y, float)
+        alloc = self.allocator
+        row = np.empty(FORCES + (3 if alloc is None else alloc.n))
         if self.mode == "off":
             self.tau = np.zeros(3)
-            self._record(t, y, np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3), False,
-                         np.zeros(0 if self.allocator is None else self.allocator.n))
-            return self.records[-1].forces if self.allocator is not None else self.tau
-        if self.use_reference_model:
-            eta_d, vel_d, _ = self.reference.update(self.set_point, dt)
-        else:  # the raw set-point (to see the regulator's own closed loop)
-            eta_d, vel_d = self.set_point.copy(), np.zeros(3)
-        eta_obs, nu_obs, bias = self.observer.update(y, self.tau, dt)
-        if self.mode == "filtered":
-            eta_hat, nu_hat = eta_obs, nu_obs
-        else:  # no wave filter: the measurement and its finite difference
-            eta_hat = y
-            prev = y if self._last_y is None else self._last_y
-            d = y - prev
-            d[2] = wrap_angle(d[2])
-            nu_hat = rotation_ned(y[2]).T @ (d / dt)
+            row[:] = 0.0
+            row[TIME] = t
+            row[SET_POINT:SET_POINT + 3] = self.set_point
+            row[ETA_D:ETA_D + 3] = y
+            row[INTEGRAL:INTEGRAL + 3] = self.integral
+            self.rows.append(row)
+            return row[FORCES:].copy() if alloc is not None else self.tau
+        has_last = self._last_y is not None
+        saturated = dp_step_kernel(
+            t, dt, y, self.set_point, self.use_reference_model, self.mode == "filtered",
+            has_last, self._last_y if has_last else y, self.reference.arrays,
+            (self.observer.state, *self.observer.matrices), self._gains, self.integral,
+            self.integral_limit, self.bias_feedforward, self.tau, *self._allocation, row)
         self._last_y = y
-        e, tau = np.empty(3), np.empty(3)
-        pid_kernel(eta_d, vel_d, eta_hat, nu_hat, self._gains, self.integral, bias,
-                   self.bias_feedforward, e, tau)
-        if self.allocator is None:
-            forces, delivered, saturated = tau, tau, False
-        else:
-            forces, delivered, saturated = self.allocator.allocate(tau, dt)
-        if not saturated:
-            self.integral = np.clip(self.integral + e * dt, -self.integral_limit,
-                                    self.integral_limit)
-        self.tau = delivered
-        self._record(t, eta_d, eta_hat, nu_hat, bias, tau, saturated, forces, delivered)
-        return forces
+        if saturated:  # the constrained allocation; the integral winds up no further
+            forces, delivered, _ = alloc.allocate(row[TAU_COMMAND:TAU_COMMAND + 3], dt)
+            row[FORCES:] = forces
+            row[TAU_DELIVERED:TAU_DELIVERED + 3] = delivered
+            row[INTEGRAL:INTEGRAL + 3] = self.integral
+            row[SATURATED] = 1.0
+            self.tau[:] = delivered
+        self.rows.append(row)
+        return row[FORCES:].copy()
 
-    def _record(self, t, eta_d, eta_hat, nu_hat, bias, tau, saturated, forces, delivered=None):
-        self.records.append(DPRecord(t, self.set_point.copy(), np.asarray(eta_d).copy(),
-                                     np.asarray(eta_hat).copy(), np.asarray(nu_hat).copy(),
-                                     np.asarray(bias).copy(), np.asarray(tau).copy(),
-                                     np.asarray(tau if delivered is None else delivered).copy(),
-                                     np.asarray(forces).copy(), bool(saturated),
-                                     self.integral.copy()))
+    @property
+    def records(self) -> _Records:
+        """Per control step, what the DP did (DPRecord), read from its rows."""
+        return _Records(self.rows)
+
+
+class _Records(Sequence):
+    """DPController.rows seen as DPRecords."""
+
+    def __init__(self, rows: list[np.ndarray]) -> None:
+        self.rows = rows
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def __getitem__(self, index):
+        if isinstance(index, slice):
+            return [self[i] for i in range(*index.indices(len(self)))]
+        r = self.rows[index]
+        part = lambda start: r[start:start + 3].copy()  # noqa: E731
+        return DPRecord(float(r[TIME]), part(SET_POINT), part(ETA_D), part(ETA_HAT),
+                        part(NU_HAT), part(BIAS), part(TAU_COMMAND), part(TAU_DELIVERED),
+                        r[FORCES:].copy(), bool(r[SATURATED]), part(INTEGRAL))

@@ -44,7 +44,6 @@ import math
 import numpy as np
 
 from seamujoco._compiled import cached_njit, wrap_pi
-from seamujoco.conventions import wrap_angle
 
 
 @cached_njit()
@@ -115,6 +114,26 @@ def observer_rk4_kernel(state, y, tau, h, substeps, a_w, k1, k2, k3, k4, t_inv, 
             state[i] += h / 6.0 * (k[0, i] + 2.0 * k[1, i] + 2.0 * k[2, i] + k[3, i])
 
 
+@cached_njit()
+def observer_update_kernel(state, y, tau, dt, substeps, a_w, k1, k2, k3, k4, t_inv, mass_inv,
+                           damping):
+    """The observer advanced by dt (PassiveObserver.update): the heading estimate first put
+    on the measurement's branch, ``substeps`` RK4 steps, the heading wrapped to [-pi, pi)."""
+    state[8] = y[2] - wrap_pi(y[2] - state[8])
+    observer_rk4_kernel(state, y, tau, dt / substeps, substeps, a_w, k1, k2, k3, k4, t_inv,
+                        mass_inv, damping)
+    state[8] = wrap_pi(state[8])
+
+
+def _state_part(start: int, stop: int, doc: str) -> property:
+    """A view of PassiveObserver.state[start:stop], assigned in place."""
+
+    def assign(self, value) -> None:
+        self.state[start:stop] = value
+
+    return property(lambda self: self.state[start:stop], assign, doc=doc)
+
+
 class PassiveObserver:
     """Parameters: M, D (3, 3) the vessel's low-frequency mass (with added mass) and linear
     damping in body FRD; peak_period (s) of the sea; eta0 (3,) initial estimate;
@@ -140,23 +159,23 @@ class PassiveObserver:
         self.k4 = 2.0 * error_damping * wo * wc * m
         self.k3 = wo**2 * wc * m
         self.t_inv = eye / bias_time
-        self.xi = np.zeros(6)
-        self.eta = np.array(eta0, float)
-        self.bias = np.zeros(3)
-        self.nu = np.zeros(3)
+        # [xi (6), eta^ (3), b^ (3), nu^ (3)], advanced in place (observer_update_kernel)
+        self.state = np.zeros(15)
+        self.state[6:9] = eta0
+        # the kernels' arguments after (state, y, tau, dt, substeps)
+        self.matrices = (self.a_w, self.k1, self.k2, self.k3, self.k4, self.t_inv,
+                         self.mass_inv, self.damping)
+
+    xi = _state_part(0, 6, "wave-frequency states (6,)")
+    eta = _state_part(6, 9, "eta^ (3,), NED")
+    bias = _state_part(9, 12, "b^ (3,), NED")
+    nu = _state_part(12, 15, "nu^ (3,), body FRD")
 
     def update(self, y: np.ndarray, tau: np.ndarray, dt: float, substeps: int = 1):
         """Advance by dt with the measurement y (3,) and the thrust tau (3,) acting over it;
         returns (eta^, nu^, b^)."""
-        y = np.asarray(y, float)
-        # keep the heading estimate on the measurement's branch
-        self.eta[2] = y[2] - float(wrap_angle(y[2] - self.eta[2]))
-        state = np.concatenate([self.xi, self.eta, self.bias, self.nu])
-        observer_rk4_kernel(state, y, np.asarray(tau, float), dt / substeps, substeps,
-                            self.a_w, self.k1, self.k2, self.k3, self.k4, self.t_inv,
-                            self.mass_inv, self.damping)
-        self.xi, self.eta, self.bias, self.nu = state[:6], state[6:9], state[9:12], state[12:15]
-        self.eta[2] = float(wrap_angle(self.eta[2]))
+        observer_update_kernel(self.state, np.asarray(y, float), np.asarray(tau, float), dt,
+                               substeps, *self.matrices)
         return self.eta.copy(), self.nu.copy(), self.bias.copy()
 
     @property

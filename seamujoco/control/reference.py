@@ -37,11 +37,12 @@ class ReferenceModel:
         self.eta = np.array(eta0, float)
         self.vel = np.zeros(3)
         self.acc = np.zeros(3)
+        # reference_kernel's arguments after (eta_set, h, substeps), eta, vel, acc in place
+        self.arrays = (self.w, self.zeta, self.a_max, self.v_max, self.eta, self.vel, self.acc)
 
     def update(self, eta_set: np.ndarray, dt: float, substeps: int = 2) -> tuple:
         """Advance by dt (s) towards eta_set; returns (eta_d, eta_d', eta_d'') (3,) each."""
-        reference_kernel(np.asarray(eta_set, float), dt / substeps, substeps, self.w,
-                         self.zeta, self.a_max, self.v_max, self.eta, self.vel, self.acc)
+        reference_kernel(np.asarray(eta_set, float), dt / substeps, substeps, *self.arrays)
         return self.eta.copy(), self.vel.copy(), self.acc.copy()
 
 

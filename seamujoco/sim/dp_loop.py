@@ -8,7 +8,19 @@ from __future__ import annotations
 import numpy as np
 
 from seamujoco.control.allocation import ThrustAllocator, Thruster
-from seamujoco.control.dp import DPController
+from seamujoco.control.dp import (
+    BIAS,
+    ETA_D,
+    ETA_HAT,
+    FORCES,
+    INTEGRAL,
+    NU_HAT,
+    SATURATED,
+    SET_POINT,
+    TAU_COMMAND,
+    TAU_DELIVERED,
+    DPController,
+)
 from seamujoco.conventions import rng_for
 from seamujoco.hydro.rao import low_frequency_model
 from seamujoco.sim.thrusters import ThrusterPlant, direct_body_load
@@ -56,6 +68,7 @@ class DPSimulation:
             dp.damping_ratio, dp.integral_ratio, dp.peak_period_s or peak_period,
             bias_feedforward=dp.bias_feedforward, allocator=allocator, set_point=set_point)
         self.rng = rng_for(seed, "sensors")
+        self._noise, self._noise_next = np.zeros((0, 3)), 0  # standard normal, drawn ahead
         self._direct = np.zeros(3)
         if dp.warm_start and dp.mode != "off":
             start = self.controller.warm_start(self.steady_load_ned())
@@ -83,8 +96,13 @@ class DPSimulation:
         eta = self.sim.pose_ned()
         s = self.spec
         if s.position_noise_m > 0 or s.heading_noise_rad > 0:
-            eta = eta + self.rng.normal(0.0, 1.0, 3) * np.array(
+            if self._noise_next == len(self._noise):
+                # drawn a block at a time: the same numbers as three at each step
+                self._noise = self.rng.normal(0.0, 1.0, (1024, 3))
+                self._noise_next = 0
+            eta = eta + self._noise[self._noise_next] * np.array(
                 [s.position_noise_m, s.position_noise_m, s.heading_noise_rad])
+            self._noise_next += 1
         return eta
 
     def observe(self, k: int) -> None:
@@ -132,26 +150,29 @@ class DPSimulation:
         """Per control step: time, measured eta, set-point, eta_d (reference), eta_hat, nu_hat,
         bias, tau commanded, tau allocated and tau the thrusters actually gave (their lag), the
         allocated force components, and each thruster's thrust and angle (NED / body FRD)."""
-        recs = self.controller.records
+        rows = self.controller.rows
+        table = np.array(rows) if rows else np.zeros((0, FORCES))
+        part = lambda start: table[:, start:start + 3]  # noqa: E731
+        forces = table[:, FORCES:]
         extra = {}
         alloc = self.controller.allocator
-        if alloc is not None and recs:
+        if alloc is not None and rows:
             actual = np.array(self.actual_forces)
-            commands = np.array([alloc.thruster_commands(r.forces) for r in recs])
+            commands = np.array([alloc.thruster_commands(f) for f in forces])
             extra = {"tau_actual": actual @ alloc.b.T,
                      "thrust_N": commands[:, :, 0], "thrust_angle_rad": commands[:, :, 1]}
         return {**extra,
             "time": np.array(self.times),
             "eta_measured": np.array(self.measurements),
-            "set_point": np.array([r.set_point for r in recs]),
-            "eta_d": np.array([r.eta_d for r in recs]),
-            "eta_hat": np.array([r.eta_hat for r in recs]),
-            "nu_hat": np.array([r.nu_hat for r in recs]),
-            "bias": np.array([r.bias for r in recs]),
-            "tau_command": np.array([r.tau_command for r in recs]),
-            "tau_delivered": np.array([r.tau_delivered for r in recs]),
-            "forces": np.array([r.forces for r in recs]),
-            "saturated": np.array([r.saturated for r in recs]),
-            "integral": np.array([r.integral for r in recs]),
+            "set_point": part(SET_POINT),
+            "eta_d": part(ETA_D),
+            "eta_hat": part(ETA_HAT),
+            "nu_hat": part(NU_HAT),
+            "bias": part(BIAS),
+            "tau_command": part(TAU_COMMAND),
+            "tau_delivered": part(TAU_DELIVERED),
+            "forces": forces,
+            "saturated": table[:, SATURATED] > 0.5,
+            "integral": part(INTEGRAL),
         }
 

@@ -115,9 +115,12 @@ class VesselSimulation:
         return np.concatenate([self.position(), rotation_to_roll_pitch_yaw(self.rotation())])
 
     def pose_ned(self) -> np.ndarray:
-        """(north, east, heading) of O: the NED pose the DP works in (m, m, rad)."""
-        mo = self.motions()
-        return pose_world_to_ned(mo[0], mo[1], mo[5])
+        """(north, east, heading) of O: the NED pose the DP works in (m, m, rad); the yaw of
+        rotation_to_roll_pitch_yaw, taken alone (the DP reads it every control step)."""
+        q, at = self.data.qpos, self.handles.qpos
+        rot = np.empty(9)
+        mujoco.mju_quat2Mat(rot, q[at + 3:at + 7])
+        return pose_world_to_ned(float(q[at]), float(q[at + 1]), math.atan2(rot[3], rot[0]))
 
     def set_displacement(self, dz: float = 0.0, roll: float = 0.0, pitch: float = 0.0,
                          yaw: float = 0.0) -> None:
