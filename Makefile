@@ -7,7 +7,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 OUT    ?= out
 
-.PHONY: demo test install gl clean
+.PHONY: demo test test-slow install gl clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -32,7 +32,11 @@ demo: install
 	$(BIN)/seamujoco run scenarios/quick.toml --out $(OUT)/quick --force
 
 test: install
-	$(BIN)/python -m pytest -q -n 2 $(PYTEST_ARGS)
+	$(BIN)/python -m pytest -q -n 2 -m "not slow" $(PYTEST_ARGS)
+
+# the heavy physics checks marked slow (CI runs them after make test: .ci/run)
+test-slow: install
+	$(BIN)/python -m pytest -q -n 2 -m slow $(PYTEST_ARGS)
 
 clean:
 	rm -rf $(VENV) $(OUT) .pytest_cache .ruff_cache

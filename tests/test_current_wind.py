@@ -108,7 +108,7 @@ def test_kaimal_spectrum_integrates_to_sigma_squared():
     assert total == pytest.approx(sigma**2, rel=2e-3)
 
 
-@pytest.mark.parametrize("spectrum", ["npd", "kaimal"])
+@pytest.mark.parametrize("spectrum", [pytest.param("npd", marks=pytest.mark.slow), "kaimal"])
 def test_realised_gust_variance_equals_the_spectrum_integral(spectrum):
     f_min, f_max = 1.0 / 600.0, 0.5
     env = env_with(wind={"speed_m_s": 12.0, "gust_spectrum": spectrum, "gust_components": 400,

@@ -153,7 +153,7 @@ def test_blow_up_stops_the_run_as_unstable(tmp_path):
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
 def test_a_signal_flushes_and_writes_an_interrupted_summary(tmp_path, signum):
     long = tmp_path / "long.toml"
-    # long enough that the signal 8 s in lands while it steps (600 s now steps in ~9 s)
+    # long enough that the signal 2 s in lands while it steps (6000 s take some 60 s)
     long.write_text(f'include = "{QUICK}"\nduration_s = 6000.0\n')
     out = tmp_path / "out"
     proc = subprocess.Popen([sys.executable, "-m", "seamujoco", "run", str(long), "--out",
@@ -164,7 +164,9 @@ def test_a_signal_flushes_and_writes_an_interrupted_summary(tmp_path, signum):
     start = time.monotonic()
     while not (out / "plots").exists() and time.monotonic() - start < deadline:
         time.sleep(0.2)
-    time.sleep(8.0)  # well into the stepping (the model is built in ~3 s)
+    # the folder is prepared once the model is built, just before the first step: 2 s in,
+    # the run has stepped some 100 simulated s and written its records so far
+    time.sleep(2.0)
     proc.send_signal(signum)
     assert proc.wait(timeout=120) == 130
     summary = json.loads((out / "summary.json").read_text())

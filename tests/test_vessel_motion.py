@@ -78,8 +78,8 @@ def _up_crossings(t, x):
     return t[i] - x[i] * (t[i + 1] - t[i]) / (x[i + 1] - x[i])
 
 
-@pytest.mark.parametrize("dof,offset", [(2, 0.2), (3, math.radians(3.0)),
-                                        (4, math.radians(0.3))])
+@pytest.mark.parametrize("dof,offset", [pytest.param(2, 0.2, marks=pytest.mark.slow),
+                                        (3, math.radians(3.0)), (4, math.radians(0.3))])
 def test_free_decay_follows_the_frequency_domain(barge, dof, offset):
     """Zero up-crossings of the MuJoCo decay equal those of the decay computed from the same
     A(w), B(w), C in the frequency domain (inverse Fourier transform), within 2 %."""

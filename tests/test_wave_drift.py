@@ -45,6 +45,7 @@ def box_drift(tmp_path_factory):
     return drift, bem.HydroDatabase.load(path), stored
 
 
+@pytest.mark.slow  # the box's BEM solve (box_drift): 11 s
 def test_a_box_in_beam_seas_reflects_short_waves_and_lets_long_ones_pass(box_drift):
     """Short waves (k T = 2.5) are reflected by the side they meet: the sway drift tends to
     1/2 rho g a^2 L (total reflection of a wall of length L), the surge drift in head or
@@ -101,6 +102,7 @@ def test_a_floating_hemisphere_drifts_as_the_reference_values():
     assert_allclose(surge, [0.26, 0.70], atol=0.02)
 
 
+@pytest.mark.slow  # the box's BEM solve (box_drift): 11 s
 def test_the_database_keeps_the_drift_and_interpolates_it(box_drift):
     """Written to NetCDF and read back, the drift is the one computed; between headings it is
     interpolated linearly; beyond the highest frequency it holds that frequency's value."""
@@ -112,6 +114,7 @@ def test_the_database_keeps_the_drift_and_interpolates_it(box_drift):
     assert_allclose(at[2], drift[1, 1], rtol=1e-12)
 
 
+@pytest.mark.slow  # the box's BEM solve (box_drift): 11 s
 def test_a_wamit_8_file_imports_as_the_same_drift(box_drift, tmp_path):
     """The drift written by Capytaine's own WAMIT exporter (.1, .3 and .8, non-dimensional
     on rho g A^2 L for forces and rho g A^2 L^2 for moments), with a length scale of 2 m,
