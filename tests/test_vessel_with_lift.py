@@ -63,3 +63,36 @@ def test_payload_set_down_on_the_deck_rests_on_it():
             normal += f[0]
     assert normal == pytest.approx(params.payload_mass * G, rel=0.01)
     assert d.sensordata[list(sim.lift.h.sling_sensors)].max() == 0.0
+
+
+def test_the_factor_after_the_added_mass_is_mj_factorMs():
+    """seamujoco.sim.added_mass.RootBlocks: after the hull's and the payload's added mass join
+    M, the factor brought up to date by refactoring the two free joints' blocks alone is the
+    one mj_factorM makes of the whole M, to rounding, in waves with the payload submerged."""
+    import copy
+
+    import mujoco
+
+    from seamujoco.hydro._hull_kernel import vessel_step_kernel
+
+    env = Environment.realise({"sea": {"hs_m": 2.0, "tp_s": 8.0, "components": 24}, "seed": 3})
+    sim = VesselSimulation(vessel_data(Scenario().vessel), env, 0.005,
+                           lift_params=lift.LiftParameters())
+    assert sim.blocks.exact and list(sim.blocks.dofs) == [sim.handles.dof,
+                                                           sim.lift.h.payload_dof]
+    sim.run(3.0)
+    m, d = sim.model, sim.data
+    for _ in range(3):
+        mujoco.mj_step1(m, d)
+        sim.blocks.save()
+        sim.loads.follow_heading()
+        vessel_step_kernel(d.time, sim._gain, *sim._step_arguments)
+        sim.lift.apply(d.time, 0.0)
+        whole = copy.copy(d)
+        mujoco.mj_factorM(m, whole)
+        sim.blocks.refactor(m, d)
+        assert sim.lift.last["submerged_fraction"] == 1.0  # the payload's added mass is in
+        scale = np.abs(whole.qLD).max()
+        np.testing.assert_allclose(d.qLD, whole.qLD, rtol=1e-12, atol=1e-13 * scale)
+        np.testing.assert_allclose(d.qLDiagInv, whole.qLDiagInv, rtol=1e-12)
+        mujoco.mj_step2(m, d)

@@ -121,8 +121,9 @@ class DrivenLift:
             self.operator.update()
             winch(m, d, self.loads, sim.payout_speed)
             mujoco.mj_step1(m, d)
+            sim.blocks.save()
             self.loads.apply(d.time, sim.payout_speed)  # the payload's added mass into M
-            mujoco.mj_factorM(m, d)
+            sim.blocks.refactor(m, d)
             self._drive(motion, j * dt)
             mujoco.mj_step2(m, d)
         mujoco.mj_rnePostConstraint(m, d)

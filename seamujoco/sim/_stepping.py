@@ -34,6 +34,7 @@ from numba.extending import intrinsic
 from seamujoco._compiled import cached_njit, wrap_pi
 from seamujoco.hydro._hull_kernel import vessel_step_kernel
 from seamujoco.hydro._lift_kernel import lift_loads_kernel, winch_kernel
+from seamujoco.sim.added_mass import refactor_blocks, save_blocks
 from seamujoco.sim.thrusters import thruster_step_kernel
 
 SNAP_WINDOW = 1.0  # s after a slack wire or sling tightens in which its peak is a snap load
@@ -253,7 +254,7 @@ DONE, HEADING, WINCH_LIMIT, NON_FINITE, AT_REST = range(5)
 
 @cached_njit(refcounts=False)
 def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, gain,
-                   vessel_arguments, lift, checks, extremes):
+                   vessel_arguments, lift, blocks, checks, extremes):
     """Up to n physics steps from time t (s), each as the run's Python loop takes it between
     control instants (seamujoco.sim.runner), returning (steps taken, why it stopped, the
     time after them).
@@ -267,7 +268,9 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
     pays out speed * dt (stopping before a step that would pass a length limit) and, after
     the first (which the operator has counted before the call), adds it to the schedule's
     travel. lift: (params, payout index, payout-rate index, last payout
-    (1,), lift_loads_kernel's arguments). checks: (qacc, qvel): a non-finite acceleration
+    (1,), lift_loads_kernel's arguments). blocks: (exact, *RootBlocks.arguments): the factor
+    of M brought up to date after the added mass (mj_factorM where not exact). checks:
+    (qacc, qvel): a non-finite acceleration
     stops before the step counts (NON_FINITE); a state with every velocity exactly zero
     stops once the step is taken, before its extremes and uncounted (AT_REST: MuJoCo resets
     a diverged state, which only Python can tell from its time). extremes: (statistics from
@@ -280,6 +283,7 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
     on, force, command, decay, load, body_external = thrusters
     speed, length, params, segment, links, longest, shortest, travel, winch_arguments = winch
     lift_params, payout, payout_rate, last_payout, lift_arguments = lift
+    exact, mass_matrix, addresses, saved, factor_ld, diagonal_inverse, dofs, work = blocks
     qacc, qvel = checks
     (statistics_from, state, sensors, wire_sensor, sling_sensors, top_dof, top_weight,
      qfrc_applied, out, slam_at, exit_at, fraction_at, vz_dof) = extremes
@@ -299,12 +303,18 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
             params[segment] = length[0] / links
             winch_kernel(length[0], *winch_arguments)
         _call(step1, model, data)
+        if exact:
+            save_blocks(mass_matrix, addresses, saved)
         vessel_step_kernel(t, gain, *vessel_arguments)
         lift_params[payout] = speed
         lift_params[payout_rate] = (speed - last_payout[0]) / dt
         last_payout[0] = speed
         lift_loads_kernel(t, *lift_arguments)
-        _call(factor, model, data)
+        if exact:
+            refactor_blocks(mass_matrix, addresses, saved, factor_ld, diagonal_inverse, dofs,
+                            work)
+        else:
+            _call(factor, model, data)
         _call(step2, model, data)
         if not math.isfinite(qacc[0]):
             return i, NON_FINITE, t

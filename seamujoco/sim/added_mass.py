@@ -10,8 +10,17 @@ MuJoCo's own mass matrix, every step, between ``mj_step1`` and ``mj_step2``:
 because the free joint's velocity q' = (v_O in world axes, omega in body axes), and the
 velocity in the axes S in which A_inf is given (the seakeeping frame, or S = R for body axes)
 is nu = (S^T v_O, S^T R omega) = J q', with R the body's rotation and O its frame origin
-(where A_inf is referred). The matrix is then re-factorised (``mj_factorM``) so that the
-smooth dynamics, the constraint solver and the implicit integrators all see M + A.
+(where A_inf is referred). The factorisation is then brought up to date so that the smooth
+dynamics, the constraint solver and the implicit integrators all see M + A.
+
+Only the free joints' 6 x 6 blocks change, and each free joint is the root of its
+kinematic tree. MuJoCo factorises M = L^T D L from the leaves to the roots, so a root's block
+is eliminated last, from its Schur complement S (what the tree below left of it): every
+other entry of L and D stays as it is. ``RootBlocks`` rebuilds S = L_r^T D_r L_r from the
+block's own factor, adds what was added to M, and factorises those six rows again as
+``mj_factorI`` does: a fifth of what ``mj_factorM`` costs on the 48-dof lift model, with
+the same factor to rounding (tests/test_vessel_motion.py). Where the MuJoCo in use stores
+M or its factor otherwise, ``mj_factorM`` serves instead.
 
 What this leaves out: the velocity-dependent part of the added mass (dJ/dt A q': Coriolis and
 Munk moments, and the slow turning of S), quadratic in the velocities; linear seakeeping
@@ -26,7 +35,85 @@ import math
 import mujoco
 import numpy as np
 
+from seamujoco._compiled import cached_njit
 from seamujoco.hydro._hull_kernel import add_added_mass, seakeeping_jacobian
+
+
+@cached_njit(refcounts=False)
+def save_blocks(mass_matrix, addresses, saved):
+    """The entries of M (MjData.M) at addresses (B, 6, 6) (row, column <= row of each root
+    block) into saved (B, 21)."""
+    for b in range(addresses.shape[0]):
+        at = 0
+        for i in range(6):
+            for j in range(i + 1):
+                saved[b, at] = mass_matrix[addresses[b, i, j]]
+                at += 1
+
+
+@cached_njit(refcounts=False)
+def refactor_blocks(mass_matrix, addresses, saved, factor, diagonal_inverse, dofs, work):
+    """qLD (factor) and qLDiagInv (diagonal_inverse) brought to M after additions within the
+    root blocks (module notes): per block, S = L^T D L from its rows of the factor, plus M
+    now less M as saved (save_blocks), factorised backwards as mj_factorI does. dofs (B,):
+    each block's first dof; work (6, 6)."""
+    for b in range(addresses.shape[0]):
+        a = addresses[b]
+        s = work
+        at = 0
+        for i in range(6):
+            for j in range(i + 1):
+                total = factor[a[i, i]] if i == j else factor[a[i, i]] * factor[a[i, j]]
+                for k in range(i + 1, 6):  # L[k, i] D[k] L[k, j], L unit lower triangular
+                    total += factor[a[k, i]] * factor[a[k, k]] * factor[a[k, j]]
+                s[i, j] = total + (mass_matrix[a[i, j]] - saved[b, at])
+                at += 1
+        for k in range(5, -1, -1):
+            inverse = 1.0 / s[k, k]
+            diagonal_inverse[dofs[b] + k] = inverse
+            for i in range(k - 1, -1, -1):  # rows above: row i -= L(k, i) row k
+                scale = -s[k, i] * inverse
+                for j in range(i + 1):
+                    s[i, j] += s[k, j] * scale
+            for j in range(k):
+                s[k, j] *= inverse
+        for i in range(6):
+            for j in range(i + 1):
+                factor[a[i, j]] = s[i, j]
+
+
+class RootBlocks:
+    """The free joints (each a tree's root) whose 6 x 6 blocks of M take added mass between
+    mj_step1 and mj_step2: ``save`` after mj_step1, then the additions, then ``refactor``
+    (module notes). joints: their joint ids."""
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, joints) -> None:
+        dofs = [int(model.jnt_dofadr[j]) for j in joints]
+        self.addresses = np.zeros((len(dofs), 6, 6), np.int64)
+        # the block's rows hold their own dofs alone, M and its factor stored alike
+        self.exact = data.qLD.shape == data.M.shape and all(
+            model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE for j in joints)
+        for b, dof in enumerate(dofs):
+            for r in range(6):
+                start = int(model.M_rowadr[dof + r])
+                columns = model.M_colind[start:start + int(model.M_rownnz[dof + r])]
+                self.exact &= list(columns) == list(range(dof, dof + r + 1))
+                self.addresses[b, r, :r + 1] = start + np.arange(r + 1)
+        self.dofs = np.array(dofs, np.int64)
+        self.saved = np.zeros((len(dofs), 21))
+        self.work = np.zeros((6, 6))
+        self.arguments = (data.M, self.addresses, self.saved, data.qLD, data.qLDiagInv,
+                          self.dofs, self.work)  # views of MjData's fixed buffers
+
+    def save(self) -> None:
+        if self.exact:
+            save_blocks(self.arguments[0], self.addresses, self.saved)
+
+    def refactor(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        if self.exact:
+            refactor_blocks(*self.arguments)
+        else:
+            mujoco.mj_factorM(model, data)
 
 
 class AddedMassInjector:

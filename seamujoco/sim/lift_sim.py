@@ -19,6 +19,7 @@ from seamujoco.environment import Environment, SpecLevel
 from seamujoco.environment.waves import BuildUp
 from seamujoco.hydro import _lift_kernel, wire
 from seamujoco.model import lift
+from seamujoco.sim.added_mass import RootBlocks
 
 
 @dataclass(frozen=True)
@@ -279,6 +280,8 @@ class LiftSimulation:
         self.loads = LiftLoads(self.model, self.data, env, self.p, coefficients)
         self.loads.settle()
         self.h = self.loads.h
+        self.blocks = RootBlocks(self.model, self.data,  # the payload's, for its added mass
+                                 [int(self.model.body_jntadr[self.h.payload])])
         self.payout_speed = 0.0
 
     @property
@@ -289,8 +292,9 @@ class LiftSimulation:
         m, d = self.model, self.data
         winch(m, d, self.loads, self.payout_speed)
         mujoco.mj_step1(m, d)
+        self.blocks.save()
         self.loads.apply(d.time, self.payout_speed)
-        mujoco.mj_factorM(m, d)
+        self.blocks.refactor(m, d)
         mujoco.mj_step2(m, d)
 
     def run(self, duration: float, record=None) -> None:

@@ -431,6 +431,7 @@ class _CompiledSteps:
         self._heading = (hull.slow, self.x_heading, hull_loads.HEADING_STEP)
         self._lift = (lift_loads.params, lift_loads._payout, lift_loads._payout_rate,
                       self.last_payout, lift_loads._arguments)
+        self._blocks = (sim.blocks.exact, *sim.blocks.arguments)
         self._checks = (d.qacc, d.qvel)
         self._extremes = (statistics_from, extremes.state, d.sensordata,
                           int(h.segment_sensors[0]), np.array(h.sling_sensors, dtype=np.int64),
@@ -469,7 +470,7 @@ class _CompiledSteps:
         ran, why, after = _stepping.advance_kernel(
             n, d.time, m.opt.timestep, self.functions, m._address, d._address, self._heading,
             thrusters, winch, sim._gain,
-            sim._step_arguments, self._lift, self._checks, self._extremes)
+            sim._step_arguments, self._lift, self._blocks, self._checks, self._extremes)
         lift_loads.length, lift_loads._last_payout = float(self.length[0]), float(
             self.last_payout[0])
         driver.reference_travel = float(self.travel[0])

@@ -16,7 +16,7 @@ from seamujoco.hydro._hull_kernel import vessel_step_kernel
 from seamujoco.hydro.hull_loads import SLOW_STAGE_TIME_CONSTANT, HullLoads
 from seamujoco.model import lift
 from seamujoco.model.vessel import VesselHandles, vessel_spec
-from seamujoco.sim.added_mass import AddedMassInjector
+from seamujoco.sim.added_mass import AddedMassInjector, RootBlocks
 from seamujoco.sim.lift_sim import LiftLoads, winch
 
 
@@ -61,6 +61,11 @@ class VesselSimulation:
             self.lift.settle()
         self.added_mass = AddedMassInjector(self.model, self.handles.body,
                                             vessel.database.added_mass_inf)
+        # the free joints whose blocks of M take added mass: the hull's, the payload's
+        roots = [int(self.model.body_jntadr[self.handles.body])]
+        if self.lift is not None:
+            roots.append(int(self.model.body_jntadr[self.lift.h.payload]))
+        self.blocks = RootBlocks(self.model, self.data, roots)
         self.loads = HullLoads(vessel, env, dt)
         self.external = np.zeros(6)  # extra force and moment about O, world axes
         self.body_external = np.zeros(6)  # and in the vessel's axes (thrusters)
@@ -210,17 +215,19 @@ class VesselSimulation:
     # ---- stepping ------------------------------------------------------------------------
     def step(self) -> None:
         """mj_step1; seakeeping frame, added mass into M and hull loads in one compiled call
-        (seamujoco.hydro._hull_kernel.vessel_step_kernel); mj_factorM; mj_step2."""
+        (seamujoco.hydro._hull_kernel.vessel_step_kernel); the lift's loads and added mass;
+        the factor of M brought up to date (RootBlocks); mj_step2."""
         m, d = self.model, self.data
         if self.lift is not None:
             winch(m, d, self.lift, self.payout_speed)
         mujoco.mj_step1(m, d)
+        self.blocks.save()
         self.loads.follow_heading()
         self.loads.build_up.follow(d.time)
         vessel_step_kernel(d.time, self._gain, *self._step_arguments)
         if self.lift is not None:
             self.lift.apply(d.time, self.payout_speed)
-        mujoco.mj_factorM(m, d)
+        self.blocks.refactor(m, d)
         mujoco.mj_step2(m, d)
 
     def run(self, duration: float, record=None) -> None:
