@@ -56,15 +56,33 @@ def add_vessel(spec: mujoco.MjSpec, vessel, position_xy=(0.0, 0.0), heading: flo
     return body
 
 
+def set_options(option, timestep: float, gravity: float,
+                integrator: str = "implicitfast") -> None:
+    """MuJoCo's options for every model of ours (an MjSpec's ``option``).
+
+    The constraint solver is PGS, to a tolerance of 1e-14. The lift has few constraints (the
+    four slings' and the wire's slack limits, seabed or deck contacts) against 48 degrees of
+    freedom: PGS works with those few in the dual, where Newton (MuJoCo's default) factorises
+    a 48 x 48 Hessian every step. Both solve the same strictly convex problem (the
+    constraints are soft) and agree to 1e-7 in the tensions (tests/test_solver.py); the
+    step is 6 % cheaper. PGS needs the inverse constraint inertia projected with the added
+    mass in M (seamujoco.sim.added_mass.RootBlocks.refactor). At most 1000 iterations: a
+    payload's first contact with the seabed took 98, a step while it rests 1."""
+    option.timestep = timestep
+    option.gravity = [0.0, 0.0, -gravity]
+    option.integrator = {"implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+                         "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT}[integrator]
+    option.solver = mujoco.mjtSolver.mjSOL_PGS
+    option.tolerance = 1e-14
+    option.iterations = 1000  # a landing's first contact took 98
+
+
 def vessel_spec(vessel, timestep: float, gravity: float = 9.81,
                 integrator: str = "implicitfast") -> mujoco.MjSpec:
     """A world with the vessel alone (the lifting system joins it in the full model)."""
     spec = mujoco.MjSpec()
     spec.compiler.degree = False
-    spec.option.timestep = timestep
-    spec.option.gravity = [0.0, 0.0, -gravity]
-    spec.option.integrator = {"implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
-                              "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT}[integrator]
+    set_options(spec.option, timestep, gravity, integrator)
     s = vessel.spec
     add_vessel(spec, vessel, s.initial_position_m, s.initial_heading_rad)
     return spec

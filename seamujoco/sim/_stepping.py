@@ -11,10 +11,10 @@ limits, a heave compensator, the build-up ramp, a heading turned enough for the 
 be looked up again, a payload near anything it could touch (MuJoCo's contacts are read in
 Python).
 
-MuJoCo's ``mj_step1``, ``mj_factorM``, ``mj_step2`` and ``mj_kinematics`` are called through
-their addresses in the library the ``mujoco`` package loaded, passed as integers, so that the
-compiled code is cached on disk like every other kernel (an address baked in would change
-with each process).
+MuJoCo's ``mj_step1``, ``mj_factorM``, ``mj_step2``, ``mj_kinematics`` and
+``mj_projectConstraint`` are called through their addresses in the library the ``mujoco``
+package loaded, passed as integers, so that the compiled code is cached on disk like every
+other kernel (an address baked in would change with each process).
 """
 
 from __future__ import annotations
@@ -151,13 +151,14 @@ def _call(typingctx, function, model, data):
 
 
 @lru_cache(maxsize=1)
-def mujoco_functions() -> tuple[int, int, int, int]:
-    """The addresses of mj_step1, mj_factorM, mj_step2 and mj_kinematics in the library
-    ``mujoco`` loaded."""
+def mujoco_functions() -> tuple[int, int, int, int, int]:
+    """The addresses of mj_step1, mj_factorM, mj_step2, mj_kinematics and
+    mj_projectConstraint in the library ``mujoco`` loaded."""
     folder = os.path.dirname(mujoco.__file__)
     library = ctypes.CDLL(sorted(glob.glob(os.path.join(folder, "libmujoco*")))[0])
     return tuple(ctypes.cast(getattr(library, name), ctypes.c_void_p).value
-                 for name in ("mj_step1", "mj_factorM", "mj_step2", "mj_kinematics"))
+                 for name in ("mj_step1", "mj_factorM", "mj_step2", "mj_kinematics",
+                              "mj_projectConstraint"))
 
 
 # a record's row (record_kernel), table by table in their columns' order
@@ -259,7 +260,7 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
     control instants (seamujoco.sim.runner), returning (steps taken, why it stopped, the
     time after them).
 
-    functions: mujoco_functions() (the last, mj_kinematics, unused); model, data: the MjModel's and
+    functions: mujoco_functions() (mj_kinematics unused); model, data: the MjModel's and
     MjData's addresses. heading: (slow, x_heading (1,), step): stop before a step once the
     seakeeping frame's heading has turned by ``step`` from where the excitation was looked
     up. thrusters: (on, force, command, decay, load, body_external) for
@@ -269,7 +270,8 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
     the first (which the operator has counted before the call), adds it to the schedule's
     travel. lift: (params, payout index, payout-rate index, last payout
     (1,), lift_loads_kernel's arguments). blocks: (exact, *RootBlocks.arguments): the factor
-    of M brought up to date after the added mass (mj_factorM where not exact). checks:
+    of M brought up to date after the added mass (mj_factorM where not exact), then the
+    constraints projected again (RootBlocks.refactor). checks:
     (qacc, qvel): a non-finite acceleration
     stops before the step counts (NON_FINITE); a state with every velocity exactly zero
     stops once the step is taken, before its extremes and uncounted (AT_REST: MuJoCo resets
@@ -278,7 +280,7 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
     weight (1,), qfrc_applied, lift outputs, slamming, exit and submerged-fraction indices,
     payload vz dof): extremes_kernel after each step from the statistics' start, and the
     payload's last vertical speed."""
-    step1, factor, step2, _ = functions
+    step1, factor, step2, _, project = functions
     slow, x_heading, heading_step = heading
     on, force, command, decay, load, body_external = thrusters
     speed, length, params, segment, links, longest, shortest, travel, winch_arguments = winch
@@ -315,6 +317,7 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
                             work)
         else:
             _call(factor, model, data)
+        _call(project, model, data)
         _call(step2, model, data)
         if not math.isfinite(qacc[0]):
             return i, NON_FINITE, t

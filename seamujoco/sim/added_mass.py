@@ -19,13 +19,15 @@ is eliminated last, from its Schur complement S (what the tree below left of it)
 other entry of L and D stays as it is. ``RootBlocks`` rebuilds S = L_r^T D_r L_r from the
 block's own factor, adds what was added to M, and factorises those six rows again as
 ``mj_factorI`` does: a fifth of what ``mj_factorM`` costs on the 48-dof lift model, with
-the same factor to rounding (tests/test_vessel_motion.py). Where the MuJoCo in use stores
-M or its factor otherwise, ``mj_factorM`` serves instead.
+the same factor to rounding (tests/test_vessel_with_lift.py). Where the MuJoCo in use
+stores M or its factor otherwise, ``mj_factorM`` serves instead. The constraints' inverse
+inertia, which mj_step1 projected with the rigid M, is then projected again
+(``mj_projectConstraint``) for the dual solver (seamujoco.model.vessel.set_options).
 
 What this leaves out: the velocity-dependent part of the added mass (dJ/dt A q': Coriolis and
 Munk moments, and the slow turning of S), quadratic in the velocities; linear seakeeping
 (Cummins' equation) neglects them too. The constraint regularisation computed in
-``mj_step1`` (efc_R, from the diagonal of the unmodified inverse inertia) is not updated.
+``mj_step1`` (efc_R, from the model's inverse inertia at its reference pose) stays as it is.
 """
 
 from __future__ import annotations
@@ -110,10 +112,12 @@ class RootBlocks:
             save_blocks(self.arguments[0], self.addresses, self.saved)
 
     def refactor(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        """The factor of M and the constraints' projection brought up to date."""
         if self.exact:
             refactor_blocks(*self.arguments)
         else:
             mujoco.mj_factorM(model, data)
+        mujoco.mj_projectConstraint(model, data)
 
 
 class AddedMassInjector:

@@ -19,6 +19,7 @@ from seamujoco.environment import Environment, SpecLevel
 from seamujoco.environment.waves import BuildUp
 from seamujoco.hydro import _lift_kernel, wire
 from seamujoco.model import lift
+from seamujoco.model.vessel import set_options
 from seamujoco.sim.added_mass import RootBlocks
 
 
@@ -269,9 +270,7 @@ class LiftSimulation:
         self.p = params or lift.LiftParameters()
         spec = mujoco.MjSpec()
         spec.compiler.degree = False
-        spec.option.timestep = dt
-        spec.option.gravity = [0.0, 0.0, -env.constants.g]
-        spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+        set_options(spec.option, dt, env.constants.g)
         lift.add_lift(spec, spec.worldbody.add_body(name="base", pos=list(base)), self.p)
         lift.add_seabed(spec, env.water_depth)
         self.model = spec.compile()
