@@ -22,7 +22,7 @@ import numpy as np
 from seamujoco._compiled import cached_njit, wrap_pi
 from seamujoco.control.allocation import ThrustAllocator, within_limits_kernel
 from seamujoco.control.observer import PassiveObserver, observer_update_kernel
-from seamujoco.control.reference import ReferenceModel, reference_kernel
+from seamujoco.control.reference import SUBSTEPS, ReferenceModel, reference_kernel
 from seamujoco.conventions import rotation_ned
 
 MODES = ("filtered", "measured", "off")
@@ -73,7 +73,6 @@ def pid_kernel(eta_d, vel_d, eta_hat, nu_hat, gains, integral, bias, feedforward
 TIME, SET_POINT, ETA_D, ETA_HAT, NU_HAT, BIAS, TAU_COMMAND, TAU_DELIVERED, INTEGRAL = (
     0, 1, 4, 7, 10, 13, 16, 19, 22)
 SATURATED, FORCES = 25, 26  # then the forces (n_f,) to the row's end
-REFERENCE_SUBSTEPS = 2  # explicit steps of the reference filter per control step
 
 
 @cached_njit()
@@ -94,7 +93,7 @@ def dp_step_kernel(t, dt, y, set_point, use_reference, filtered, has_last, last_
     eta_d = row[ETA_D:ETA_D + 3]
     if use_reference:
         w, zeta, a_max, v_max, eta_ref, vel_ref, acc_ref = reference
-        reference_kernel(set_point, dt / REFERENCE_SUBSTEPS, REFERENCE_SUBSTEPS, w, zeta,
+        reference_kernel(set_point, dt / SUBSTEPS, SUBSTEPS, w, zeta,
                          a_max, v_max, eta_ref, vel_ref, acc_ref)
         eta_d[:] = eta_ref
         vel_d = vel_ref

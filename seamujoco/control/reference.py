@@ -18,6 +18,8 @@ import numpy as np
 
 from seamujoco._compiled import cached_njit, wrap_pi
 
+SUBSTEPS = 2  # explicit steps of the filter per control step
+
 
 class ReferenceModel:
     """Parameters (arrays of 3, NED: north, east, heading):
@@ -40,7 +42,7 @@ class ReferenceModel:
         # reference_kernel's arguments after (eta_set, h, substeps), eta, vel, acc in place
         self.arrays = (self.w, self.zeta, self.a_max, self.v_max, self.eta, self.vel, self.acc)
 
-    def update(self, eta_set: np.ndarray, dt: float, substeps: int = 2) -> tuple:
+    def update(self, eta_set: np.ndarray, dt: float, substeps: int = SUBSTEPS) -> tuple:
         """Advance by dt (s) towards eta_set; returns (eta_d, eta_d', eta_d'') (3,) each."""
         reference_kernel(np.asarray(eta_set, float), dt / substeps, substeps, *self.arrays)
         return self.eta.copy(), self.vel.copy(), self.acc.copy()

@@ -96,11 +96,11 @@ def _wind_speed(mean, amp, series, dz, z):
 def lift_workspace(wire_links: int, components: int, gust_terms: int) -> tuple:
     """The working arrays of lift_loads_kernel (its last argument), made once: the wire
     links, the payload's centre of buoyancy and the hook as points (P, 3); the sea's
-    elevation, velocity, acceleration and pressure (8, P) (kinematics_kernel's out) and
-    working space there;
-    the gust series (M,); the centre of buoyancy (3,); six vectors (6, 3) for the payload's
-    relative flow, its areas, its drag coefficients in air, its wave and drag forces and its
-    wetted areas; the box geometry's working array (seamujoco.hydro.payload.geometry_work)."""
+    elevation, velocity, acceleration and pressure there (8, P: kinematics_kernel's out) and
+    its working space; the gust series (M,); the centre of buoyancy (3,); six vectors (6, 3)
+    for the payload's relative flow, its areas, its drag coefficients in air, its wave and
+    drag forces and its wetted areas; the box geometry's working array
+    (seamujoco.hydro.payload.geometry_work)."""
     points = wire_links + 2
     return (np.empty((points, 3)), np.empty((8, points)), kinematics_scratch(components, points),
             np.empty(gust_terms), np.empty(3), np.empty((6, 3)), geometry_work())

@@ -61,13 +61,14 @@ def set_options(option, timestep: float, gravity: float,
     """MuJoCo's options for every model of ours (an MjSpec's ``option``).
 
     The constraint solver is PGS, to a tolerance of 1e-14. The lift has few constraints (the
-    four slings' and the wire's slack limits, seabed or deck contacts) against 48 degrees of
-    freedom: PGS works with those few in the dual, where Newton (MuJoCo's default) factorises
-    a 48 x 48 Hessian every step. Both solve the same strictly convex problem (the
-    constraints are soft) and agree to 1e-7 in the tensions (tests/test_solver.py); the
-    step is 6 % cheaper. PGS needs the inverse constraint inertia projected with the added
-    mass in M (seamujoco.sim.added_mass.RootBlocks.refactor). At most 1000 iterations: a
-    payload's first contact with the seabed took 98, a step while it rests 1."""
+    four slings' and the wire's slack limits, seabed or deck contacts) against many degrees
+    of freedom (48 with 10 wire links): PGS works with those few in the dual, where Newton
+    (MuJoCo's default) factorises an nv x nv Hessian every step. Both solve the same strictly
+    convex problem (the constraints are soft) and agree to 1e-7 in the tensions
+    (tests/test_solver.py); the 1200 s lowering steps 5 % faster. PGS needs the inverse
+    constraint inertia projected with the added mass in M
+    (seamujoco.sim.added_mass.RootBlocks.refactor). At most 1000 iterations: a payload's
+    first contact with the seabed took 98, a step while it rests 1."""
     option.timestep = timestep
     option.gravity = [0.0, 0.0, -gravity]
     option.integrator = {"implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
