@@ -79,6 +79,24 @@ def test_kernel_sincos_and_exp_are_accurate():
     assert np.all(np.abs(exps[near] - exact) <= 2 * np.spacing(exact))  # two units in the last place
 
 
+@njit(fastmath={"contract"})
+def _exp_pairs_of(x, up, down):
+    for i in range(x.shape[0]):
+        up[i], down[i] = _airy_kernels._exp_pair(x[i])
+
+
+def test_kernel_exp_pair_is_accurate():
+    """(e^x, e^-x) from one range reduction, for the finite-depth terms P and Q: within three
+    units in the last place (adding the series' even and odd parts rounds once more than
+    _exp_nonpositive's one Horner chain)."""
+    x = np.concatenate([-np.random.default_rng(8).uniform(0.0, 345.0, 200_000),
+                        -np.arange(500) * (math.log(2.0) / 2), [0.0, -345.0]])
+    up, down = np.empty_like(x), np.empty_like(x)
+    _exp_pairs_of(x, up, down)
+    assert np.all(np.abs(up - np.exp(x)) <= 3 * np.spacing(np.exp(x)))
+    assert np.all(np.abs(down - np.exp(-x)) <= 3 * np.spacing(np.exp(-x)))
+
+
 def test_kernel_exp_clamps_what_it_is_not_for():
     _, _, exps = _kernel_functions([800.0, 1e308, np.inf, np.nan])
     assert np.all(exps == math.exp(-700.0))  # e^-700 below its range and for NaN: never a NaN

@@ -91,6 +91,25 @@ def _exp_nonpositive(x):
     return p * _bits_as_float((_float_as_bits(shifted) + 1023) << 52)
 
 
+@njit(inline="always")
+def _exp_pair(x):
+    """(e^x, e^-x) for -345 <= x <= 0 from one range reduction: x = n ln 2 + r,
+    e^{+-r} = C(r^2) +- r S(r^2) (the even and odd terms of _exp_nonpositive's series)."""
+    x = x if x > -345.0 else -345.0
+    x = x if x < 0.0 else 0.0
+    shifted = x * _INV_LN2 + _ROUNDING_SHIFT
+    n = shifted - _ROUNDING_SHIFT
+    r = (x - n * _LN2_HI) - n * _LN2_LO
+    r2 = r * r
+    even = 1.0 + r2 * (1.0 / 2 + r2 * (1.0 / 24 + r2 * (1.0 / 720 + r2 * (1.0 / 40320 + r2 * (
+        1.0 / 3628800 + r2 * (1.0 / 479001600))))))
+    odd = r * (1.0 + r2 * (1.0 / 6 + r2 * (1.0 / 120 + r2 * (1.0 / 5040 + r2 * (
+        1.0 / 362880 + r2 * (1.0 / 39916800))))))
+    bits = _float_as_bits(shifted)
+    return ((even + odd) * _bits_as_float((bits + 1023) << 52),
+            (even - odd) * _bits_as_float((1023 - bits) << 52))
+
+
 @cached_njit(refcounts=False, fastmath={"contract"})
 def cosine_series(t, omega, phase, out):
     """out_m = cos(omega_m t + phi_m) for the M terms of a gust series, in one vectorised
@@ -176,7 +195,8 @@ def kinematics_kernel(points, t, waves, depth, wheeler, rho_g, out, scratch):
 
     The work is done in passes over the components, each an element-wise loop over the
     points that the compiler vectorises: the sines and cosines and the elevation (which the
-    evaluation depth needs), then P and Q, then the sums. One fused pass is 1.5 times slower.
+    evaluation depth needs), then P and Q (both from one range reduction, _exp_pair), then
+    the sums. One fused pass is 1.5 times slower.
 
     Shapes: points (N, 3); waves (6, K), the rows WAVE_ROWS (amplitude m, omega rad/s,
     kx, ky, k rad/m, phase rad); out (8, N), the rows KINEMATICS_ROWS: elevation zeta (m),
@@ -229,11 +249,15 @@ def kinematics_kernel(points, t, waves, depth, wheeler, rho_g, out, scratch):
 
     for j in range(ncomp):
         kj = k[j]
-        for i in range(n):
-            p_buf[j, i] = _exp_nonpositive(kj * zeval[i]) * wet[i]
         if finite and _q_counts(kj, lowest, depth):
+            e2kh = _exp_nonpositive(-2.0 * kj * depth)
             for i in range(n):
-                q_buf[j, i] = _exp_nonpositive(-kj * (zeval[i] + 2.0 * depth)) * wet[i]
+                p_, q_ = _exp_pair(kj * zeval[i])
+                p_buf[j, i] = p_ * wet[i]
+                q_buf[j, i] = e2kh * q_ * wet[i]
+        else:
+            for i in range(n):
+                p_buf[j, i] = _exp_nonpositive(kj * zeval[i]) * wet[i]
 
     for j in range(ncomp):
         a, w, kj = amp[j], omega[j], k[j]

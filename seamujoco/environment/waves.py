@@ -243,24 +243,29 @@ class WaveField:
         zeta (N,) m, velocity (N, 3) m/s, acceleration (N, 3) m/s^2, dynamic pressure (N,) Pa.
         Points above the instantaneous surface or below the seabed get zero kinematics.
         """
+        out = self._rows(points, t)
+        return out[0], out[1:4].T, out[4:7].T, out[7]
+
+    def kinematics(self, points: np.ndarray, t: float) -> Kinematics:
+        """Particle velocity (N, 3), acceleration (N, 3) and dynamic pressure (N,)."""
+        out = self._rows(points, t)
+        return Kinematics(out[1:4].T, out[4:7].T, out[7])
+
+    def _rows(self, points: np.ndarray, t: float) -> np.ndarray:
+        """kinematics_kernel's out (8, N): the rows of _airy_kernels.KINEMATICS_ROWS."""
         pts = np.ascontiguousarray(points, dtype=float)
         if pts.ndim != 2 or pts.shape[1] != 3:
             raise ValueError(f"points must have shape (N, 3), got {pts.shape}")
         n = pts.shape[0]
         scratch = self._scratch.get(n)
         if scratch is None:
-            k = len(self.components)
-            scratch = _airy_kernels.kinematics_scratch(k, n)
+            scratch = _airy_kernels.kinematics_scratch(len(self.components), n)
             self._scratch = {n: scratch}
-        out = np.empty((8, n))  # the rows of _airy_kernels.KINEMATICS_ROWS
-        _airy_kernels.kinematics_kernel(pts, float(t), self._waves_at(t), self.depth,
-                                        self._wheeler, self._rho_g, out, scratch)
-        return out[0], out[1:4].T, out[4:7].T, out[7]
-
-    def kinematics(self, points: np.ndarray, t: float) -> Kinematics:
-        """Particle velocity (N, 3), acceleration (N, 3) and dynamic pressure (N,)."""
-        _, vel, acc, pres = self.evaluate(points, t)
-        return Kinematics(vel, acc, pres)
+        out = np.empty((8, n))
+        waves = self._waves if t >= self.build_up else self._waves_at(t)
+        _airy_kernels.kinematics_kernel(pts, float(t), waves, self.depth, self._wheeler,
+                                        self._rho_g, out, scratch)
+        return out
 
 
 def peak_period_of_components(components: WaveComponents) -> float:
