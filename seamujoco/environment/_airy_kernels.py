@@ -19,10 +19,10 @@ from numba.extending import intrinsic
 
 from seamujoco._compiled import cached_njit
 
-# pi/2 split into three parts whose products with n < 2^20 are exact (fdlibm e_rem_pio2).
+# pi/2 as its first 33 bits, exact in a product with n < 2^20, and the rest of it
+# (fdlibm e_rem_pio2's pio2_1, pio2_1t)
 _PIO2_1 = 1.57079632673412561417e00
-_PIO2_2 = 6.07710050630396597660e-11
-_PIO2_3 = 2.02226624879595063154e-21
+_PIO2_1T = 6.07710050650619224932e-11
 _TWO_OVER_PI = 6.36619772367581382433e-01
 _ROUNDING_SHIFT = 6755399441055744.0  # 1.5 * 2^52: x + it - it rounds x to an integer
 # sin and cos on [-pi/4, pi/4] (fdlibm k_sin.c, k_cos.c).
@@ -61,7 +61,7 @@ def _sincos(x):
     quadrant n mod 4 picks sin r or cos r and flips the sign bit."""
     shifted = x * _TWO_OVER_PI + _ROUNDING_SHIFT
     n = shifted - _ROUNDING_SHIFT
-    r = ((x - n * _PIO2_1) - n * _PIO2_2) - n * _PIO2_3
+    r = (x - n * _PIO2_1) - n * _PIO2_1T
     r2 = r * r
     s = r + r * r2 * (_S1 + r2 * (_S2 + r2 * (_S3 + r2 * (_S4 + r2 * (_S5 + r2 * _S6)))))
     c = 1.0 - 0.5 * r2 + r2 * r2 * (_C1 + r2 * (_C2 + r2 * (_C3 + r2 * (_C4 + r2 * (_C5 + r2 * _C6)))))
