@@ -112,7 +112,9 @@ class RootBlocks:
             save_blocks(self.arguments[0], self.addresses, self.saved)
 
     def refactor(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
-        """The factor of M and the constraints' projection brought up to date."""
+        """The factor of M and the constraints' projection brought up to date (once per step:
+        mj_projectConstraint takes its working arrays from MjData's arena, which the next
+        step's mj_step1 gives back)."""
         if self.exact:
             refactor_blocks(*self.arguments)
         else:
