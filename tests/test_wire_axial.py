@@ -15,7 +15,8 @@ from seamujoco.sim.lift_sim import LiftSimulation
 
 RHO = peer.RHO_WATER
 # wire length (m), rigid links, MoorDyn segments
-CASES = [(20.0, 10, 10), (100.0, 20, 25), pytest.param(500.0, 50, 50, marks=pytest.mark.slow)]
+CASES = [(20.0, 10, 10), pytest.param(100.0, 20, 25, marks=pytest.mark.slow),
+         pytest.param(500.0, 50, 50, marks=pytest.mark.slow)]
 MEDIA = [False, True]  # in air, submerged
 
 
