@@ -76,6 +76,9 @@ def set_options(option, timestep: float, gravity: float,
     option.solver = mujoco.mjtSolver.mjSOL_PGS
     option.tolerance = 1e-14
     option.iterations = 1000  # a landing's first contact took 98
+    # dense constraint Jacobians (MuJoCo's choice below 60 dofs): with so few constraints
+    # they are cheaper at every wire length tried, 15 % a step at 20 and 50 links
+    option.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
 
 
 def vessel_spec(vessel, timestep: float, gravity: float = 9.81,
