@@ -223,8 +223,8 @@ def wetted_projected_areas(centre, rotation, size, zeta0, slope_x, slope_y, out,
     w1 = -slope_x * rotation[0, 1] - slope_y * rotation[1, 1] + rotation[2, 1]
     w2 = -slope_x * rotation[0, 2] - slope_y * rotation[1, 2] + rotation[2, 2]
     g0 = centre[2] - zeta0
-    corners = work[:8]  # body coordinates, the level g in the third column's place below
-    level = work[8:16, 0]
+    corners = work[:8]  # in body coordinates
+    level = work[8:16, 0]  # g at each corner
     wet_corners = 0
     for n in range(8):
         for axis in range(3):

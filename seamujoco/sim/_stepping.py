@@ -268,18 +268,17 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
     length, min length, travel (1,), winch_kernel's arguments): at a nonzero speed each step
     pays out speed * dt (stopping before a step that would pass a length limit) and, after
     the first (which the operator has counted before the call), adds it to the schedule's
-    travel. lift: (params, payout index, payout-rate index, last payout
-    (1,), lift_loads_kernel's arguments). blocks: (exact, *RootBlocks.arguments): the factor
-    of M brought up to date after the added mass (mj_factorM where not exact), then the
-    constraints projected again (RootBlocks.refactor). checks:
-    (qacc, qvel): a non-finite acceleration
-    stops before the step counts (NON_FINITE); a state with every velocity exactly zero
-    stops once the step is taken, before its extremes and uncounted (AT_REST: MuJoCo resets
-    a diverged state, which only Python can tell from its time). extremes: (statistics from
-    (s), state, sensordata, wire sensor, sling sensors (4,), top slide dof, top links'
-    weight (1,), qfrc_applied, lift outputs, slamming, exit and submerged-fraction indices,
-    payload vz dof): extremes_kernel after each step from the statistics' start, and the
-    payload's last vertical speed."""
+    travel. lift: (params, payout index, payout-rate index, last payout (1,),
+    lift_loads_kernel's arguments). blocks: (exact, *RootBlocks.arguments): the factor of M
+    brought up to date after the added mass (mj_factorM where not exact), then the
+    constraints projected again, as RootBlocks.refactor does. checks: (qacc, qvel): a
+    non-finite acceleration stops before the step counts (NON_FINITE); a state with every
+    velocity exactly zero stops once the step is taken, before its extremes and uncounted
+    (AT_REST: MuJoCo resets a diverged state, which only Python can tell from its time).
+    extremes: (statistics from (s), state, sensordata, wire sensor, sling sensors (4,), top
+    slide dof, top links' weight (1,), qfrc_applied, lift outputs, slamming, exit and
+    submerged-fraction indices, payload vz dof): extremes_kernel after each step from the
+    statistics' start, and the payload's last vertical speed."""
     step1, factor, step2, _, project = functions
     slow, x_heading, heading_step = heading
     on, force, command, decay, load, body_external = thrusters
