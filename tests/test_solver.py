@@ -12,19 +12,14 @@ stiff wire and slings turn a force's last digits into a light link's acceleratio
 below anything a statistic shows."""
 
 import copy
-import math
 
 import mujoco
 import numpy as np
 import pytest
+from test_lift_in_water import P, base_for  # the lift and its base for a payload height
 
 from seamujoco import Environment
-from seamujoco.model import lift
 from seamujoco.sim.lift_sim import LiftSimulation, winch
-
-P = lift.LiftParameters()
-HANG = P.crane_base[2] + P.crane_height - (P.wire_length + math.sqrt(P.sling_length**2 - 0.5)
-                                           + 0.5)
 
 
 def _solved_with(m, d, solver):
@@ -81,7 +76,7 @@ def _compare_along(sim, duration, every=0.25):
 @pytest.mark.parametrize("hs", [1.0, 2.5])
 def test_pgs_finds_newtons_forces_lowering_through_waves(hs):
     env = Environment.realise({"sea": {"hs_m": hs, "tp_s": 7.0, "components": 24}, "seed": 4})
-    sim = LiftSimulation(env, P, base=(0.0, 0.0, 1.0 - HANG))  # payload just above the water
+    sim = LiftSimulation(env, P, base=base_for(1.0))  # payload just above the water
     sim.payout_speed = 0.5
     seen = _compare_along(sim, 12.0)  # through the surface and 5 m down
     assert sum(n >= 4 for n, _ in seen) > 0.9 * len(seen)  # the slings' limits, taut
@@ -90,7 +85,7 @@ def test_pgs_finds_newtons_forces_lowering_through_waves(hs):
 def test_pgs_finds_newtons_forces_on_the_seabed():
     depth = 12.0
     env = Environment.realise({"sea": {"spectrum": "none", "water_depth_m": depth}})
-    sim = LiftSimulation(env, P, base=(0.0, 0.0, -depth + 2.0 - HANG))
+    sim = LiftSimulation(env, P, base=base_for(-depth + 2.0))
     sim.payout_speed = 0.25
     seen = _compare_along(sim, 22.0)  # onto the bottom, then slack wire on a landed payload
     assert sim.data.ncon > 0
