@@ -628,8 +628,10 @@ def main(argv: list[str] | None = None) -> int:
             signal.signal(sig, handler)
 
 
-_WRITE_FAULTS = (errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM)
-"""A full disk, a quota, a read-only or forbidden folder: the file system's, not ours."""
+_WRITE_FAULTS = (errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS, errno.EACCES,
+                 errno.EPERM)
+"""A full disk, a quota, a file-size limit (ulimit -f), a read-only or forbidden folder: the
+file system's, not ours."""
 
 
 def _defect(exc: Exception, handler) -> int:

@@ -11,6 +11,7 @@ import math
 import os
 import sys
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -126,28 +127,41 @@ class Recorder:
                 "qpos": np.array(self.frames), "wire_length_m": np.array(self.lengths)}
 
 
+PROGRESS_LINE_S = 30.0
+"""In a log, the longest wait between progress lines (s of wall time): a long tenth still
+says how far it is and how long is left."""
+
+
 class _Progress:
     """Progress over simulated seconds (or frames: ``verb``, ``unit``): a tqdm bar (a
-    terminal), a line per tenth of the duration (a log or CI), or nothing."""
+    terminal), a line at the start, at every tenth of the duration and at least every
+    PROGRESS_LINE_S (a log or CI), or nothing."""
 
     def __init__(self, duration: float, bar, lines: bool = False, verb: str = "simulating",
                  unit: str = "s simulated") -> None:
         self.duration, self.bar, self.lines = duration, bar, lines
         self.verb, self.unit = verb, unit
         self.next_tenth = 1
-        self.started = time.perf_counter()
+        self.started = self.last_line = time.perf_counter()
+        if lines:
+            self._line(0.0)
+
+    def _line(self, t: float) -> None:
+        elapsed = time.perf_counter() - self.started
+        left = (f", about {elapsed * (self.duration - t) / t:.0f} s left"
+                if 0 < t < self.duration - 1e-9 else "")
+        print(f"{self.verb}: {min(100, int(100 * t / self.duration + 1e-6)):3d} % "
+              f"({t:.0f} of {self.duration:g} {self.unit}, {elapsed:.1f} s elapsed{left})",
+              file=sys.stderr, flush=True)
+        self.last_line = time.perf_counter()
 
     def advance_to(self, t: float) -> None:
         if self.bar is not None:
             self.bar.update(max(0.0, min(t, self.duration) - self.bar.n))
-        elif self.lines and t >= self.next_tenth * self.duration / 10 - 1e-9:
+        elif self.lines and (t >= self.next_tenth * self.duration / 10 - 1e-9
+                             or time.perf_counter() - self.last_line >= PROGRESS_LINE_S):
             self.next_tenth = int(10 * t / self.duration + 1e-9) + 1
-            elapsed = time.perf_counter() - self.started
-            left = max(0.0, elapsed * (self.duration - t) / t)
-            print(f"{self.verb}: {min(100, round(100 * t / self.duration)):3d} % "
-                  f"({t:.0f} of {self.duration:g} {self.unit}, {elapsed:.1f} s elapsed"
-                  f"{f', about {left:.0f} s left' if t < self.duration - 1e-9 else ''})",
-                  file=sys.stderr, flush=True)
+            self._line(t)
 
     def close(self) -> None:
         if self.bar is not None:
@@ -258,10 +272,40 @@ def invalidate(out_dir: Path) -> None:
         plot.unlink()
 
 
+@contextmanager
+def replacing(path: Path, suffix: str = ".tmp"):
+    """A temporary name beside ``path`` to write to, moved onto ``path`` when the block ends
+    well and removed when it does not (a full disk leaves neither half a file nor litter)."""
+    tmp = path.with_name(path.name + suffix)
+    try:
+        with naming_failures(path):
+            yield tmp
+            os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+@contextmanager
+def naming_failures(where):
+    """A failed write says which file it was (Python's write() names none): an OSError
+    without a file name raised in the block gets ``where``."""
+    try:
+        yield
+    except OSError as exc:
+        if exc.filename is None:
+            raise OSError(exc.errno, exc.strerror, str(where)) from exc
+        raise
+
+
+def save_figure(fig, path: Path, dpi: int = 100) -> None:
+    """A matplotlib figure as a PNG, written whole or not at all (``replacing``)."""
+    with replacing(Path(path), ".tmp.png") as tmp:
+        fig.savefig(tmp, dpi=dpi, format="png")
+
+
 def write_atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    with replacing(path) as tmp:
+        tmp.write_text(text)
 
 
 def write_csv(path: Path, table: dict[str, np.ndarray], digits: int = 10) -> None:
@@ -306,9 +350,8 @@ def write(out_dir: Path, env, tables, summary_: dict, replay: dict, scenario: di
         "title": summary_.get("title", ""), "status": summary_["status"],
         "scenario_sha256": summary_.get("scenario_sha256", ""),
         "environment_fingerprint": env.fingerprint()})
-    tmp = out_dir / "replay.npz.tmp.npz"
-    np.savez(tmp, **replay)  # compressed it is 10 % smaller and 20 times slower to write
-    os.replace(tmp, out_dir / "replay.npz")
+    with replacing(out_dir / "replay.npz", ".tmp.npz") as tmp:
+        np.savez(tmp, **replay)  # compressed it is 10 % smaller and 20 times slower to write
     if plots and tables.get("payload"):
         size = scenario.get("payload", {}).get("size_m")
         plot_run(out_dir / "plots", tables, summary_.get("title", ""),
@@ -354,8 +397,7 @@ def write_netcdf(path: Path, tables: dict[str, dict[str, np.ndarray]], attrs: di
             key = name if name not in variables else f"{table}_{name}"
             variables[key] = (dim, np.asarray(values, float),
                               {"units": units, "long_name": long_name, "table": f"{table}.csv"})
-    tmp = path.with_name(path.name + ".tmp")
-    with netcdf_file(tmp, "w", version=2) as f:
+    with replacing(path) as tmp, netcdf_file(tmp, "w", version=2) as f:
         for key, value in {"Conventions": "CF-1.8", "source": "seamujoco", **attrs}.items():
             setattr(f, key, value)
         for key, (dim, values, attributes) in {**coords, **variables}.items():
@@ -365,7 +407,6 @@ def write_netcdf(path: Path, tables: dict[str, dict[str, np.ndarray]], attrs: di
             variable[:] = values
             for name, value in attributes.items():
                 setattr(variable, name, value)
-    os.replace(tmp, path)
 
 
 def _pyplot():
@@ -404,7 +445,7 @@ def _save_grid(plt, fig, axes, title: str, path: Path) -> None:
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
     fig.suptitle(title)
-    fig.savefig(path, dpi=100)
+    save_figure(fig, path, 100)
     plt.close(fig)
 
 
@@ -541,7 +582,7 @@ def plot_run(folder: Path, tables, title: str, payload_height: float | None = No
     ax.grid(alpha=0.3)
     if depth.size:
         ax.legend(fontsize=8)
-    fig.savefig(folder / "forces_depth.png", dpi=100)
+    save_figure(fig, folder / "forces_depth.png", 100)
     plt.close(fig)
 
 
@@ -574,7 +615,7 @@ def plot_sea(env, path: Path, title: str) -> None:
     ax_t.set_ylabel("zeta(0, 0, t) [m]")
     ax_t.set_title(f"Surface elevation at the origin  (fingerprint {env.fingerprint()[:12]})")
     ax_t.grid(alpha=0.3)
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, 110)
     plt.close(fig)
 
 
@@ -614,5 +655,5 @@ def plot_drift(db, path: Path, title: str, length: float, sea_omega=None) -> Non
     axes[-1].set_xlim(float(period.min()), min(longest, float(period.max())))
     fig.suptitle("Mean wave drift coefficients, vessel axes, per unit amplitude squared"
                  f"{chr(10) + title if title else ''}")
-    fig.savefig(path, dpi=100)
+    save_figure(fig, path, 100)
     plt.close(fig)

@@ -533,12 +533,10 @@ def _still(run_dir: Path, out: Path, options: RenderOptions, t: float) -> dict:
         image = scene.frame(t)
     finally:
         scene.close()
-    tmp = out.with_name(f".{out.stem}.{os.getpid()}.part.png")  # one per process
-    try:
+    from seamujoco.outputs import replacing
+
+    with replacing(out, f".{os.getpid()}.part.png") as tmp:  # one name per process
         Image.fromarray(image).save(tmp, format="PNG")
-        os.replace(tmp, out)
-    finally:
-        tmp.unlink(missing_ok=True)
     seconds = time.perf_counter() - t0
     return {"frames": 1, "time_s": t, "seconds": seconds, "fps_drawn": 1 / seconds,
             "fps_after_startup": math.nan}

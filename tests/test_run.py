@@ -375,3 +375,21 @@ def test_a_calm_sea_runs_from_the_steady_start(tmp_path):
     for axis in ("x", "y"):
         drift = vessel[f"cog_{axis}_m"] - vessel[f"cog_{axis}_m"][0]
         assert np.abs(drift).max() < 0.01, axis
+
+
+def test_progress_in_a_log_starts_at_once_and_says_how_long_between_tenths(capsys,
+                                                                           monkeypatch):
+    """In a log (stderr not a terminal) long work says so at its start, and a tenth that
+    takes longer than PROGRESS_LINE_S still gets a line with the time left: a six-hour
+    render once said nothing for its first 36 minutes."""
+    from seamujoco import outputs
+
+    clock = iter([0.0, 0.0, 5.0, 5.0, 40.0, 40.0, 41.0, 41.0])
+    monkeypatch.setattr(outputs.time, "perf_counter", lambda: next(clock))
+    bar = outputs.progress_bar(1000.0, None, "rendering a.mp4", "frames")
+    assert capsys.readouterr().err == "rendering a.mp4:   0 % (0 of 1000 frames, 0.0 s elapsed)\n"
+    bar.advance_to(10.0)  # 5 s in, neither a tenth nor PROGRESS_LINE_S: no line
+    assert capsys.readouterr().err == ""
+    bar.advance_to(20.0)  # 40 s in: 2 % done, so 1960 s are left at that rate
+    assert capsys.readouterr().err == ("rendering a.mp4:   2 % (20 of 1000 frames, 40.0 s "
+                                       "elapsed, about 1960 s left)\n")

@@ -418,7 +418,8 @@ def test_study_ahc_gives_the_allowable_sea_states_the_readme_states(tmp_path):
 def test_a_dask_address_that_is_no_scheduler_is_one_line_within_seconds(tmp_path, capsys,
                                                                         behaviour):
     """A listener that accepts and stays silent, or answers junk, is not a scheduler: one
-    line and exit 2 within 20 s (it hung past a minute, or asked for a 3 EiB buffer)."""
+    line and exit 2 within the 10 s of an unreachable one, with a second for the study's own
+    start (it hung past a minute, or asked for a 3 EiB buffer)."""
     import socket
     import threading
 
@@ -448,7 +449,7 @@ def test_a_dask_address_that_is_no_scheduler_is_one_line_within_seconds(tmp_path
         start = time.monotonic()
         code = main(["study", str(QUICK), "--out", str(tmp_path / "out"),
                      "--dask", f"tcp://127.0.0.1:{port}"])
-        assert code == 2 and time.monotonic() - start < 20.0
+        assert code == 2 and time.monotonic() - start < 11.0, time.monotonic() - start
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and f"--dask tcp://127.0.0.1:{port}" in err, err
     finally:

@@ -27,6 +27,7 @@ from xml.etree.ElementTree import Element, SubElement, tostring
 
 from seamujoco.cosim import ports
 from seamujoco.errors import InputError
+from seamujoco.outputs import naming_failures, replacing, write_atomic
 
 CLASSES = {"environment": "SeamujocoEnvironment", "vessel": "SeamujocoVessel",
            "lift": "SeamujocoLift"}
@@ -173,7 +174,13 @@ def _osp_model_description(slave, path: Path) -> None:
         group = SubElement(node, "Generic", {"name": g})
         for v in members:
             SubElement(group, "Variable", {"ref": v})
-    path.write_bytes(parseString(tostring(root, "UTF-8")).toprettyxml(encoding="UTF-8"))
+    _write_xml(path, root)
+
+
+def _write_xml(path: Path, root: Element) -> None:
+    """``root`` as an indented UTF-8 XML file, written whole or not at all."""
+    with replacing(Path(path)) as tmp:
+        tmp.write_bytes(parseString(tostring(root, "UTF-8")).toprettyxml(encoding="UTF-8"))
 
 
 def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str], fmi: int = 2
@@ -194,7 +201,8 @@ def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str], fmi: 
         raise InputError(f"--out {out}: folder {out.parent} does not exist")
     if out.is_dir():
         raise InputError(f"--out {out}: is a folder; name the .fmu file to write")
-    with tempfile.TemporaryDirectory(prefix="seamujoco_fmu_") as tmp:
+    with tempfile.TemporaryDirectory(prefix="seamujoco_fmu_") as tmp, \
+            naming_failures(f"the temporary folder {tmp}"):
         res = Path(tmp) / "resources"
         res.mkdir()
         (res / "cosim.json").write_text(json.dumps(config, indent=1, allow_nan=False))
@@ -219,14 +227,13 @@ def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str], fmi: 
             description = _model_description(slave, model)
             platform = "linux64"
         binary = next((runtime / "resources" / "binaries" / platform).glob("*.so"))
-        tmp_out = out.with_name(out.name + ".part")
-        with zipfile.ZipFile(tmp_out, "w", zipfile.ZIP_DEFLATED) as fmu:
+        with replacing(out, ".part") as tmp_out, \
+                zipfile.ZipFile(tmp_out, "w", zipfile.ZIP_DEFLATED) as fmu:
             fmu.writestr("modelDescription.xml", description)
             fmu.write(binary, f"binaries/{platform}/{model}.so")
             for f in sorted(res.rglob("*")):
                 if f.is_file() and "__pycache__" not in f.parts:
                     fmu.write(f, (Path("resources") / f.relative_to(res)).as_posix())
-        tmp_out.replace(out)
         if fmi == 2:  # FMI 3's arrays are the groups
             _osp_model_description(slave, out.with_name(f"{model}_OspModelDescription.xml"))
     return out
@@ -316,7 +323,7 @@ def system(sc, folder: Path, step: float = 0.01) -> Path:
     write_structure(folder / "OspSystemStructure.xml",
                     {"environment": "environment.fmu", "vessel": "vessel.fmu",
                      "lift": "lift.fmu"}, connections, step)
-    (folder / "system.json").write_text(json.dumps(
+    write_atomic(folder / "system.json", json.dumps(
         {"duration_s": sc.duration_s, "step_s": step, "title": sc.title,
          "environment_fingerprint": env.fingerprint()}, indent=1))
     return folder / "OspSystemStructure.xml"
@@ -363,7 +370,7 @@ def write_structure(path: Path, simulators: dict[str, str], connections, step: f
         c = SubElement(conns, "VariableConnection")
         SubElement(c, "Variable", {"simulator": a, "name": va})
         SubElement(c, "Variable", {"simulator": b, "name": vb})
-    Path(path).write_bytes(parseString(tostring(root, "UTF-8")).toprettyxml(encoding="UTF-8"))
+    _write_xml(path, root)
 
 
 MAX_COMMUNICATION_STEPS = 10_000_000

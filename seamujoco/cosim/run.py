@@ -20,6 +20,7 @@ from xml.etree import ElementTree
 
 from seamujoco.cosim import ports
 from seamujoco.errors import InputError
+from seamujoco.outputs import naming_failures
 from seamujoco.safe_files import check_archive, parse_xml, read_xml_file
 
 _LEVEL_NAMES = {0: "CONSTANTS", 1: "GLOBAL_CURRENT_WIND", 2: "SPATIAL_CURRENT_WIND", 3: "WAVES"}
@@ -307,7 +308,12 @@ def _execute(structure: Structure, levels: dict, out: Path, step: float, duratio
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimObserver import CosimObserver
 
-    execution = CosimExecution.from_osp_config_file(str(structure_for_run))
+    try:
+        execution = CosimExecution.from_osp_config_file(str(structure_for_run))
+    except AssertionError as exc:  # libcosimpy's form of the C library's error: unpacking
+        # the FMUs into a full temporary folder, an FMU that does not load
+        raise InputError(f"{structure.folder}: OSP cosim could not set up the system "
+                         f"({exc})") from None
     observer = CosimObserver.create_last_value()
     execution.add_observer(observer)
     index = {name: execution.slave_index_from_instance_name(name)
@@ -398,5 +404,6 @@ def _with_step(structure: Structure, step: float, folder: Path) -> Path:
             node.set("source", structure.simulators[node.get("name")].resolve().as_uri())
     ElementTree.register_namespace("", "http://opensimulationplatform.com/MSMI/OSPSystemStructure")
     path = folder / "OspSystemStructure.xml"
-    path.write_bytes(ElementTree.tostring(root, encoding="UTF-8", xml_declaration=True))
+    with naming_failures(path):
+        path.write_bytes(ElementTree.tostring(root, encoding="UTF-8", xml_declaration=True))
     return path

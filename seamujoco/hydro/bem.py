@@ -293,12 +293,10 @@ def save(dataset, path: str | Path, attrs: dict) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     # to a temporary name, then moved into place: a full disk or a kill leaves the database
     # that was there whole
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    try:
+    from seamujoco.outputs import replacing
+
+    with replacing(path, f".tmp{os.getpid()}") as tmp:
         ds.to_netcdf(tmp, engine="scipy")
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
 
 
 def _attr(v):

@@ -25,7 +25,7 @@ import numpy as np
 
 from seamujoco.errors import InputError
 from seamujoco.interrupt import pending
-from seamujoco.outputs import write_csv
+from seamujoco.outputs import save_figure, write_csv
 from seamujoco.study import stats
 from seamujoco.study.simplified import simplified_method, tz_from_tp
 from seamujoco.study.spec import Case, StudySpec, load_study
@@ -251,7 +251,8 @@ _DASK_ADDRESS = re.compile(r"^(tcp|tls|ucx|inproc)://[^\s/]+$")
 
 
 DASK_CONNECT_S = 10.0
-"""How long a Dask scheduler has to answer, its handshake included."""
+"""How long a Dask scheduler has to answer, its handshake included: Dask's own connect
+timeout is a little shorter, so that a listener that stays silent is also named in time."""
 
 
 def _connect(client_type, address: str):
@@ -265,17 +266,17 @@ def _connect(client_type, address: str):
 
     def connect() -> None:
         try:
-            answer.put((client_type(address, timeout=f"{DASK_CONNECT_S:g}s"), None))
+            answer.put((client_type(address, timeout=f"{DASK_CONNECT_S - 2.0:g}s"), None))
         except BaseException as exc:  # handed to the caller, which names it
             answer.put((None, exc))
 
     # a daemon thread: a handshake that hangs is left behind, and does not hold the exit
     threading.Thread(target=connect, name="dask connect", daemon=True).start()
     try:
-        client, exc = answer.get(timeout=DASK_CONNECT_S + 5.0)
+        client, exc = answer.get(timeout=DASK_CONNECT_S)
     except queue.Empty:
         raise InputError(f"--dask {address}: accepted the connection but no Dask scheduler "
-                         f"answered within {DASK_CONNECT_S + 5.0:g} s") from None
+                         f"answered within {DASK_CONNECT_S:g} s") from None
     if exc is None:
         return client
     if not isinstance(exc, Exception):
@@ -519,7 +520,7 @@ def plot_study(spec: StudySpec, groups, allowable, axes, out: Path,
         ax.set_ylabel("significant wave height Hs [m]")
         ax.set_title(_title(f"{spec.title}: most probable {label}"))
         fig.colorbar(im, ax=ax, label=bar_label)
-        fig.savefig(out / "heatmap.png", dpi=100)
+        save_figure(fig, out / "heatmap.png", 100)
         plt.close(fig)
     if allowable and "sea.tp_s" in allowable[0]:
         fig, ax = plt.subplots(figsize=(8, 5.5), constrained_layout=True)
@@ -551,7 +552,7 @@ def plot_study(spec: StudySpec, groups, allowable, axes, out: Path,
         ax.set_title(_title(f"{spec.title}: operability (headings relative to the vessel's bow)"))
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="lower right")
-        fig.savefig(out / "operability.png", dpi=100)
+        save_figure(fig, out / "operability.png", 100)
         plt.close(fig)
     daf = [g for g in groups if "dnv_daf" in g and "mpm_dynamic_amplification_factor" in g
            and "sea.hs_m" in g]
@@ -571,7 +572,7 @@ def plot_study(spec: StudySpec, groups, allowable, axes, out: Path,
                             "estimate"))
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-        fig.savefig(out / "daf.png", dpi=100)
+        save_figure(fig, out / "daf.png", 100)
         plt.close(fig)
     _plot_criteria(spec, groups, axes, out, plt)
 
@@ -626,5 +627,5 @@ def _plot_criteria(spec: StudySpec, groups: list[dict], axes: list[str], out: Pa
         ax.legend(fontsize=8)
     panels[-1, 0].set_xlabel("significant wave height Hs [m]")
     panels[0, 0].set_title(_title(f"{spec.title}: the criteria against Hs"))
-    fig.savefig(out / "criteria.png", dpi=100)
+    save_figure(fig, out / "criteria.png", 100)
     plt.close(fig)
