@@ -15,7 +15,7 @@ import sys
 import threading
 from pathlib import Path
 
-from seamujoco.errors import InputError
+from seamujoco.errors import InputError, check_memory
 from seamujoco.interrupt import Interrupt
 
 
@@ -149,15 +149,12 @@ def _cmd_hull_build(args: argparse.Namespace) -> int:
     headings = np.radians(np.arange(0.0, 360.0, args.heading_step_deg))
     body = bem.capytaine_body(data.mesh.vertices, data.mesh.faces, data.centre_of_gravity)
     memory = bem.solver_memory(body)
-    available = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_AVPHYS_PAGES")
-    if memory > 0.8 * available:
-        raise InputError(f"vessel.panel_size_m = {scenario.vessel.panel_size_m:g}: "
-                         f"{body.mesh.nb_faces} wetted panels need about {memory / 2**30:.1f} "
-                         f"GiB for the BEM solve, {available / 2**30:.1f} GiB are free; use "
-                         "larger panels")
+    check_memory(memory, f"vessel.panel_size_m = {scenario.vessel.panel_size_m:g}: "
+                 f"{body.mesh.nb_faces} wetted panels for the BEM solve", "use larger panels")
     symmetry = type(body.mesh).__name__ == "ReflectionSymmetricMesh"
     print(f"Capytaine: {body.mesh.nb_faces} wetted panels (+{body.lid_mesh.nb_faces} lid"
-          f"{', solved on the mirror half' if symmetry else ''}), {len(omegas)} frequencies, "
+          f"{', solved on the mirror half' if symmetry else ''}), {len(omegas)} frequencies "
+          "and infinity, "
           f"{len(headings)} headings, depth {depth:g} m; about {memory / 2**20:.0f} MiB",
           flush=True)
     start = time.monotonic()

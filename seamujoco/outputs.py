@@ -64,6 +64,14 @@ class Recorder:
                         d.xpos, ld.out, lift_at, at, self._values)
         self._record_kernel = stepping.record_kernel
 
+    def bytes_per_record(self) -> int:
+        """Memory a record holds until the run is written: its row, the replay's positions
+        and wire length (numpy arrays: 112 bytes each besides their numbers), the tables'
+        copy made when they are written, and its CSV cells written a thousand rows at a
+        time (nothing per record)."""
+        numbers = 1 + sum(self._widths) + self.sim.model.nq + 1
+        return 2 * 8 * numbers + 2 * 112
+
     def record(self) -> str | None:
         """Append a row to each table, or, when a value is not finite, nothing: then the
         name of the first such channel ("table.column")."""
@@ -150,8 +158,9 @@ class _Progress:
         elapsed = time.perf_counter() - self.started
         left = (f", about {elapsed * (self.duration - t) / t:.0f} s left"
                 if 0 < t < self.duration - 1e-9 else "")
+        done = f"{t:.0f}" if self.duration >= 100 else f"{t:.1f}"
         print(f"{self.verb}: {min(100, int(100 * t / self.duration + 1e-6)):3d} % "
-              f"({t:.0f} of {self.duration:g} {self.unit}, {elapsed:.1f} s elapsed{left})",
+              f"({done} of {self.duration:g} {self.unit}, {elapsed:.1f} s elapsed{left})",
               file=sys.stderr, flush=True)
         self.last_line = time.perf_counter()
 
@@ -312,10 +321,16 @@ def write_csv(path: Path, table: dict[str, np.ndarray], digits: int = 10) -> Non
     """Columns in order, floats with ``digits`` significant digits (deterministic text for
     byte-identical reruns; 17 keeps every bit)."""
     names = list(table)
-    columns = [_cells(table[n], digits) for n in names]
-    lines = [",".join(names)]
-    lines += [",".join(row) for row in zip(*columns, strict=True)]
-    write_atomic(path, "\n".join(lines) + "\n")
+    rows = len(table[names[0]]) if names else 0
+    with replacing(path) as tmp, open(tmp, "w") as fh:
+        fh.write(",".join(names) + "\n")
+        for start in range(0, rows, CSV_CHUNK_ROWS):  # text for a chunk at a time, not all
+            columns = [_cells(table[n][start:start + CSV_CHUNK_ROWS], digits) for n in names]
+            fh.writelines(",".join(row) + "\n" for row in zip(*columns, strict=True))
+
+
+CSV_CHUNK_ROWS = 1000
+"""Rows a CSV's text is made for at once: its cells take some 60 bytes each as text."""
 
 
 def _cells(values, digits: int) -> list[str]:

@@ -344,3 +344,18 @@ def test_bad_cosim_input_is_one_line_exit_2(quick_system, tmp_path, capsys, case
     assert len(err.splitlines()) == 1 and "Traceback" not in err, err
     if case == "fmi 3":
         assert "FMI 3.0 FMU" in err, err
+
+
+def test_a_cosimulation_whose_rows_cannot_fit_in_memory_is_refused_first(quick_system, tmp_path,
+                                                                        capsys, monkeypatch):
+    """Every output of every FMU at every step is recorded (8 bytes each): more than the
+    free memory holds is one line before a model is loaded or the folder made."""
+    from seamujoco import errors
+    from seamujoco.cli import main
+
+    monkeypatch.setattr(errors, "free_memory_bytes", lambda: 2**20)
+    out = tmp_path / "out"
+    assert main(["cosim", str(quick_system), "--out", str(out), "--step", "0.001"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "20000 communication steps of" in err, err
+    assert "1.0 MiB are free; take a longer --step" in err and not out.exists()

@@ -393,3 +393,17 @@ def test_progress_in_a_log_starts_at_once_and_says_how_long_between_tenths(capsy
     bar.advance_to(20.0)  # 40 s in: 2 % done, so 1960 s are left at that rate
     assert capsys.readouterr().err == ("rendering a.mp4:   2 % (20 of 1000 frames, 40.0 s "
                                        "elapsed, about 1960 s left)\n")
+
+
+def test_a_run_whose_records_cannot_fit_in_memory_is_refused_before_it_steps(tmp_path, capsys,
+                                                                             monkeypatch):
+    """The records held until the run is written (Recorder.bytes_per_record: 2 kB
+    each for quick.toml) against the free memory, before the folder is touched."""
+    from seamujoco import errors
+
+    monkeypatch.setattr(errors, "free_memory_bytes", lambda: 100_000)  # 100 kB
+    out = tmp_path / "out"
+    assert main(["run", str(QUICK), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "duration_s = " in err and "records" in err, err
+    assert "raise output.record_period_s" in err and not out.exists()

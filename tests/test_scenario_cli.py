@@ -235,3 +235,19 @@ def test_an_ascii_terminal_shows_a_non_ascii_title_escaped(tmp_path):
                           capture_output=True, env=env, timeout=120)
     assert done.returncode == 0, done.stderr
     assert b"L\\xf8ft \\u2013 20 t" in done.stdout
+
+
+def test_hull_build_refuses_what_the_memory_cannot_hold_before_solving(tmp_path, capsys,
+                                                                       monkeypatch):
+    """The BEM solve's dense matrices (bem.solver_memory) against the free memory: a mesh
+    too fine for the machine is one line before Capytaine allocates (it was a MemoryError
+    after minutes). The free memory is made 20 MiB here: the default mesh needs 28 MiB."""
+    from seamujoco import errors
+    from seamujoco.cli import main
+
+    monkeypatch.setattr(errors, "free_memory_bytes", lambda: 20 * 2**20)
+    assert main(["hull", "build", "--out", str(tmp_path / "x.nc")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "wetted panels for the BEM solve need about" in err, err
+    assert "20.0 MiB are free; use larger panels" in err
+    assert not list(tmp_path.iterdir())

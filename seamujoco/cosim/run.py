@@ -19,7 +19,7 @@ from pathlib import Path
 from xml.etree import ElementTree
 
 from seamujoco.cosim import ports
-from seamujoco.errors import InputError
+from seamujoco.errors import InputError, check_memory
 from seamujoco.outputs import naming_failures
 from seamujoco.safe_files import check_archive, parse_xml, read_xml_file
 
@@ -268,6 +268,12 @@ def run_structure(folder: Path, out: Path, step: float | None = None,
     from seamujoco.cosim.build import check_step
 
     check_step(duration, step)
+    logged = _logged(structure)
+    steps = round(duration / step)
+    outputs = sum(1 + len(variables) for variables in logged.values())
+    check_memory(8 * steps * outputs, f"--duration {duration:g} at --step {step:g}: "
+                 f"{steps} communication steps of {outputs} outputs to record",
+                 "take a longer --step or a shorter --duration")
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise InputError(f"--out {out}: is a file, not a folder")
@@ -294,7 +300,7 @@ def run_structure(folder: Path, out: Path, step: float | None = None,
 
     private = Path(tempfile.mkdtemp(prefix="seamujoco-cosim-"))
     try:
-        return _execute(structure, levels, out, step, duration, progress,
+        return _execute(structure, levels, logged, out, step, steps, progress,
                         _with_step(structure, step, private))
     finally:
         import shutil
@@ -302,9 +308,17 @@ def run_structure(folder: Path, out: Path, step: float | None = None,
         shutil.rmtree(private, ignore_errors=True)
 
 
-def _execute(structure: Structure, levels: dict, out: Path, step: float, duration: float,
-             progress: bool | None, structure_for_run: Path) -> dict:
-    """Step the system in OSP cosim and write its CSVs and summary.json into ``out``."""
+def _logged(structure: Structure) -> dict[str, list]:
+    """The variables recorded of each simulator: its real outputs."""
+    return {name: [v for v in vars_.values() if v.causality == "output" and v.kind == "Real"]
+            for name, vars_ in structure.variables.items()}
+
+
+def _execute(structure: Structure, levels: dict, logged: dict[str, list], out: Path,
+             step: float, steps: int, progress: bool | None, structure_for_run: Path) -> dict:
+    """Step the system in OSP cosim ``steps`` times and write its CSVs (the ``logged``
+    variables at every step) and summary.json into ``out``."""
+    import numpy as np
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimObserver import CosimObserver
 
@@ -318,11 +332,10 @@ def _execute(structure: Structure, levels: dict, out: Path, step: float, duratio
     execution.add_observer(observer)
     index = {name: execution.slave_index_from_instance_name(name)
              for name in structure.simulators}
-    logged = {name: [v for v in vars_.values() if v.causality == "output" and v.kind == "Real"]
-              for name, vars_ in structure.variables.items()}
     logged_refs = {name: [v.reference for v in variables] for name, variables in logged.items()}
-    rows: dict[str, list[list[float]]] = {name: [] for name in structure.simulators}
-    steps = round(duration / step)
+    # the rows of the whole run, made at the start (run_structure checked that they fit)
+    rows = {name: np.empty((steps, 1 + len(refs))) for name, refs in logged_refs.items()}
+    duration = steps * step
     from seamujoco.outputs import progress_bar
 
     bar = progress_bar(duration, progress)
@@ -338,8 +351,9 @@ def _execute(structure: Structure, levels: dict, out: Path, step: float, duratio
             done = k + 1
             t = done * step
             for name, refs in logged_refs.items():
-                values = observer.last_real_values(index[name], refs) if refs else []
-                rows[name].append([t, *values])
+                rows[name][k, 0] = t
+                if refs:
+                    rows[name][k, 1:] = observer.last_real_values(index[name], refs)
             bar.advance_to(t)
     except KeyboardInterrupt:  # Ctrl-C or SIGTERM: what was computed is written, then 130
         status, failure = "interrupted", {"signal": "an interrupt", "time_s": done * step}
@@ -354,13 +368,11 @@ def _execute(structure: Structure, levels: dict, out: Path, step: float, duratio
                 value = observer.last_string_values(index[name], [var.reference])[0]
                 fingerprints.setdefault(name, {})[var_name] = (
                     value.decode() if isinstance(value, bytes) else str(value))
-    import numpy as np
-
     from seamujoco.outputs import write_atomic, write_csv
 
     for name, variables in logged.items():
-        if rows[name]:
-            values = np.array(rows[name])
+        if done:
+            values = rows[name][:done]
             write_csv(out / f"{name}.csv", {"time_s": values[:, 0], **{
                 v.name: values[:, i + 1] for i, v in enumerate(variables)}}, digits=17)
     env = levels["environment"]

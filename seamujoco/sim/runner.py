@@ -25,7 +25,7 @@ import numpy as np
 from seamujoco.control.heave import HeaveCompensator, MotionReferenceUnit
 from seamujoco.conventions import rng_for
 from seamujoco.environment import Environment
-from seamujoco.errors import InputError
+from seamujoco.errors import InputError, check_memory
 from seamujoco.hydro import _lift_kernel, hull_loads
 from seamujoco.hydro.vessel import vessel_data
 from seamujoco.interrupt import pending
@@ -515,12 +515,17 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
     m, d, loads = sim.model, sim.data, sim.lift
     declarations = [sim.loads.declaration, loads.declaration]
     fingerprint = env.fingerprint()
+    steps = round(sc.duration_s / dt)
+    record_every = round(sc.output.record_period_s / dt)
+    records = steps // record_every + 1
+    check_memory(records * recorder.bytes_per_record(),
+                 f"duration_s = {sc.duration_s:g}: {records:.3g} records "
+                 f"(output.record_period_s = {sc.output.record_period_s:g})",
+                 "raise output.record_period_s or split the run")
     if stop["signal"]:  # interrupted before a step: the folder is left as it was
         raise KeyboardInterrupt
     _prepare_folder(out_dir)  # only now: bad input found while building leaves it untouched
 
-    steps = round(sc.duration_s / dt)
-    record_every = round(sc.output.record_period_s / dt)
     status, failure = "completed", None
     cpu0, wall0 = time.process_time(), time.perf_counter()
     bar = outputs.progress_bar(sc.duration_s, progress)
