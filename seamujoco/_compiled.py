@@ -62,3 +62,18 @@ def wrap_pi(angle: float) -> float:
     """An angle (rad) wrapped to [-pi, pi) in compiled code: seamujoco.conventions.wrap_angle
     for the kernels."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def named_record(dtype, values: dict):
+    """A record of ``dtype`` (a numpy structured type: a kernel's parameters, read as
+    ``p.name`` in the kernel) holding ``values``, as an array of one: every field given and
+    none unknown, so that a field added or renamed is never silently left at zero."""
+    import numpy as np
+
+    missing, unknown = set(dtype.names) - set(values), set(values) - set(dtype.names)
+    if missing or unknown:
+        raise ValueError(f"record fields: missing {sorted(missing)}, unknown {sorted(unknown)}")
+    record = np.zeros(1, dtype)
+    for name, value in values.items():
+        record[name] = value
+    return record

@@ -221,10 +221,10 @@ def test_a_model_that_saw_another_environment_fails_the_run(tmp_path, monkeypatc
 def test_slack_events_and_snap_loads_from_the_per_step_extremes():
     """Synthetic steps: sling 1 goes slack twice; the snap is the largest tension in the
     second after a wire or sling tightens again, not a peak outside that window."""
-    from seamujoco.hydro._lift_kernel import OUTPUTS
+    from seamujoco.hydro._lift_kernel import LIFT_OUTPUTS
     from seamujoco.sim.runner import _Extremes
 
-    out = np.zeros(len(OUTPUTS))
+    out = np.zeros(1, LIFT_OUTPUTS)[0]
     ex = _Extremes()
     dt = 0.01
     steps = [(5e4, (1e4, 1e4, 1e4, 1e4))] * 10 + [(4e4, (0.0, 1e4, 1e4, 1e4))] * 5 \

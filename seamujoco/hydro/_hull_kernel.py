@@ -1,20 +1,44 @@
 """Compiled per-step hull load kernel: the equations of seamujoco.hydro.hull_loads in one pass
 (excitation, waterplane stiffness, buoyancy, radiation memory, roll damping, wind, current).
 
-Parameter vector ``p`` (see :data:`PARAMS` for the order)."""
+Its parameters: one HULL_PARAMETERS record, ``params``."""
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from seamujoco._compiled import cached_njit, wrap_pi
 from seamujoco.environment._airy_kernels import _sincos, cosine_sum, dot
 
-PARAMS = ("buoyancy", "cob_x", "cob_y", "cob_z", "b44", "b44q", "length",
-          "wind_mean", "wind_direction", "rho_air", "wind_frontal", "wind_lateral",
-          "wind_cx", "wind_cy", "wind_cn",
-          "current_x", "current_y", "rho_water", "current_frontal", "current_lateral",
-          "current_cx", "current_cy", "current_cn", "drift_mode")
+PARAMETER_FIELDS = (
+    # (name, shape, meaning): the fields of HULL_PARAMETERS, the kernel's parameter record
+    ("buoyancy", (), "rho g V at the calm waterline, N"),
+    ("centre_of_buoyancy", (3,), "the centre of buoyancy, body axes about O, m"),
+    ("b44", (), "linear roll damping, N m s"),
+    ("b44q", (), "quadratic roll damping, N m s^2"),
+    ("length", (), "the hull's length (the lever of the flow's yaw moment), m"),
+    ("wind_mean", (), "the mean wind speed at the hull's wind height, m/s"),
+    ("wind_direction", (), "the wind's direction (travelling towards), rad"),
+    ("rho_air", (), "air density, kg/m^3"),
+    ("wind_frontal", (), "the hull's frontal wind area, m^2"),
+    ("wind_lateral", (), "the hull's lateral wind area, m^2"),
+    ("wind_cx", (), "wind force coefficient, surge"),
+    ("wind_cy", (), "wind force coefficient, sway"),
+    ("wind_cn", (), "wind yaw moment coefficient"),
+    ("current_x", (), "the current at the hull's depth, world x, m/s"),
+    ("current_y", (), "the current at the hull's depth, world y, m/s"),
+    ("rho_water", (), "water density, kg/m^3"),
+    ("current_frontal", (), "the hull's frontal current area, m^2"),
+    ("current_lateral", (), "the hull's lateral current area, m^2"),
+    ("current_cx", (), "current force coefficient, surge"),
+    ("current_cy", (), "current force coefficient, sway"),
+    ("current_cn", (), "current yaw moment coefficient"),
+    ("drift_mode", (), "wave drift: DRIFT_MODES' number"),
+)
+HULL_PARAMETERS = np.dtype([(name, np.float64, shape) for name, shape, _ in PARAMETER_FIELDS])
+"""hull_loads_kernel's parameters as one record: the kernel reads ``p.buoyancy``."""
 DRIFT_MODES = {"none": 0.0, "mean": 1.0, "slow": 2.0}
 WORKSPACE = 78  # vessel_step_kernel's own working space: J, A J (6, 6) and nu (6,)
 
@@ -47,7 +71,7 @@ def _flow(rho, u, v, frontal, lateral, length, cx, cy, cn, table):
 
 
 @cached_njit(refcounts=False, fastmath={"contract"})
-def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gust, wind_table,
+def hull_loads_kernel(t, pos, slow, rot, nu, params, kwp, waves, xre, xim, drift, gust, wind_table,
                       current_table, rad_c, rad_ad, rad_band, rad_bd, state, new_state, tau,
                       scratch):
     """tau (6,) in seakeeping axes about O; advances the radiation state (state -> new_state).
@@ -59,8 +83,10 @@ def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gus
     coefficients (surge, sway, yaw) at each component's relative heading; gust (3, M) rows
     amplitude at the wind height, 2 pi f, phase; rad_band (n, 2) the columns
     [first, last + 1) of each row's non-zeros in rad_ad (block diagonal: a row of the
-    68-state barge holds 2 of 68). scratch (>= M,) working space.
+    68-state barge holds 2 of 68). params: a HULL_PARAMETERS record; scratch (>= M,)
+    working space.
     """
+    p = params[0]
     c, s = math.cos(slow[2]), math.sin(slow[2])
     # roll and pitch of the body relative to the seakeeping frame, R_rel = Rz(psi_s)^T R
     # (its third row is R's)
@@ -68,7 +94,7 @@ def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gus
     pitch = -math.asin(max(-1.0, min(1.0, rot[2, 0])))
     for j in range(6):  # the loads are summed in place
         tau[j] = 0.0
-    mode = p[23]
+    mode = p.drift_mode
     # wave drift (seamujoco.hydro.hull_loads): the mean sum a_i^2 D_i, or with the slow
     # drift Re(P conj(Q)), P = sum a_i D_i e^{i theta_i}, Q = sum a_j e^{i theta_j}
     second0 = second1 = second2 = 0.0  # the drift load: surge, sway, yaw
@@ -107,26 +133,29 @@ def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gus
     for r, j in ((0, 2), (1, 3), (2, 4)):
         tau[j] -= kwp[r, 0] * z + kwp[r, 1] * roll + kwp[r, 2] * pitch
     # wind and current relative to the hull, in seakeeping axes
-    speed = p[7] + cosine_sum(t, gust[0], gust[1], gust[2], scratch)
-    wx, wy = speed * math.cos(p[8]), speed * math.sin(p[8])
-    fx, fy, mz = _flow(p[9], c * wx + s * wy - nu[0], -s * wx + c * wy - nu[1], p[10], p[11],
-                       p[6], p[12], p[13], p[14], wind_table)
+    speed = p.wind_mean + cosine_sum(t, gust[0], gust[1], gust[2], scratch)
+    wx, wy = speed * math.cos(p.wind_direction), speed * math.sin(p.wind_direction)
+    fx, fy, mz = _flow(p.rho_air, c * wx + s * wy - nu[0], -s * wx + c * wy - nu[1],
+                       p.wind_frontal, p.wind_lateral, p.length, p.wind_cx, p.wind_cy,
+                       p.wind_cn, wind_table)
     tau[0] += fx
     tau[1] += fy
     tau[5] += mz
-    ux, uy = p[15], p[16]
-    fx, fy, mz = _flow(p[17], c * ux + s * uy - nu[0], -s * ux + c * uy - nu[1], p[18], p[19],
-                       p[6], p[20], p[21], p[22], current_table)
+    ux, uy = p.current_x, p.current_y
+    fx, fy, mz = _flow(p.rho_water, c * ux + s * uy - nu[0], -s * ux + c * uy - nu[1],
+                       p.current_frontal, p.current_lateral, p.length, p.current_cx,
+                       p.current_cy, p.current_cn, current_table)
     tau[0] += fx
     tau[1] += fy
     tau[5] += mz
     # buoyancy rho g V upwards at the body-fixed centre of buoyancy (lever R_rel r_B)
-    rx = rot[0, 0] * p[1] + rot[0, 1] * p[2] + rot[0, 2] * p[3]  # R r_B in world axes
-    ry = rot[1, 0] * p[1] + rot[1, 1] * p[2] + rot[1, 2] * p[3]
+    cob, buoyancy = p.centre_of_buoyancy, p.buoyancy
+    rx = rot[0, 0] * cob[0] + rot[0, 1] * cob[1] + rot[0, 2] * cob[2]  # R r_B in world axes
+    ry = rot[1, 0] * cob[0] + rot[1, 1] * cob[1] + rot[1, 2] * cob[2]
     lx, ly = c * rx + s * ry, -s * rx + c * ry
-    tau[2] += p[0]
-    tau[3] += ly * p[0]
-    tau[4] -= lx * p[0]
+    tau[2] += buoyancy
+    tau[3] += ly * buoyancy
+    tau[4] -= lx * buoyancy
     # radiation memory, then the state update with this step's velocity
     n = state.shape[0]
     for j in range(6):
@@ -139,7 +168,7 @@ def hull_loads_kernel(t, pos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gus
             acc += rad_bd[k, j] * nu[j]
         new_state[k] = acc
     # roll damping
-    tau[3] -= p[4] * nu[3] + p[5] * abs(nu[3]) * nu[3]
+    tau[3] -= p.b44 * nu[3] + p.b44q * abs(nu[3]) * nu[3]
 
 
 @cached_njit(refcounts=False)
@@ -174,9 +203,9 @@ def add_added_mass(mass_matrix, m_index, m_rows, m_cols, added, j, aj):
 
 @cached_njit(refcounts=False, fastmath={"contract"})
 def vessel_step_kernel(t, gain, xpos, xmat, qvel, mass_matrix, m_index, m_rows, m_cols, added,
-                       slow_stage, slow, p, kwp, waves, xre, xim, drift, gust, wind_table, current_table,
-                       rad_c, rad_ad, rad_band, rad_bd, state, new_state, tau, scratch,
-                       external, body_external, qfrc):
+                       slow_stage, slow, params, kwp, waves, xre, xim, drift, gust, wind_table,
+                       current_table, rad_c, rad_ad, rad_band, rad_bd, state, new_state, tau,
+                       scratch, external, body_external, qfrc):
     """One vessel step between mj_step1 and mj_step2, on MuJoCo's arrays (no MuJoCo calls):
 
     1. advance the seakeeping frame through its two low-pass stages, gain = dt / T:
@@ -208,7 +237,7 @@ def vessel_step_kernel(t, gain, xpos, xmat, qvel, mass_matrix, m_index, m_rows, 
         for k in range(6):
             acc += j[r, k] * qvel[k]
         nu[r] = acc
-    hull_loads_kernel(t, xpos, slow, rot, nu, p, kwp, waves, xre, xim, drift, gust, wind_table,
+    hull_loads_kernel(t, xpos, slow, rot, nu, params, kwp, waves, xre, xim, drift, gust, wind_table,
                       current_table, rad_c, rad_ad, rad_band, rad_bd, state, new_state, tau,
                       scratch[WORKSPACE:])
     for k in range(state.shape[0]):

@@ -37,19 +37,63 @@ from seamujoco.hydro.payload import (
 )
 from seamujoco.hydro.wire import axial_coefficients, set_segment_limits
 
-# parameter vector p
-PARAMS = ("rho", "rho_air", "g", "depth", "wheeler", "size_x", "size_y", "size_z",
-          "cd_x", "cd_y", "cd_z", "ca", "cs", "ce", "slam_depth", "wind_cd",
-          "wire_d", "wire_cn", "wire_ct", "segment", "wind_cos", "wind_sin",
-          "payout_speed", "current_z0", "current_dz", "wind_dz", "payout_rate", "hook_volume",
-          "hook_drag_area", "wire_area", "dt", "wire_ca", "hook_ca")
-PARAM_INDEX = {name: i for i, name in enumerate(PARAMS)}
-_WIRE_AREA, _DT = PARAM_INDEX["wire_area"], PARAM_INDEX["dt"]
-_WIRE_CA, _HOOK_CA = PARAM_INDEX["wire_ca"], PARAM_INDEX["hook_ca"]
-# diagnostics written each step
-OUTPUTS = ("submerged_volume_m3", "submerged_fraction", "depth_m", "lowest_depth_m",
-           "buoyancy_N", "drag_x_N", "drag_y_N", "drag_z_N", "wave_x_N", "wave_y_N", "wave_z_N",
-           "slamming_N", "exit_N", "added_mass_kg", "surface_z_m")
+PARAMETER_FIELDS = (
+    # (name, shape, meaning): the fields of LIFT_PARAMETERS, the kernel's parameter record
+    ("rho", (), "water density, kg/m^3"),
+    ("rho_air", (), "air density, kg/m^3"),
+    ("g", (), "gravitational acceleration, m/s^2"),
+    ("depth", (), "water depth, m (inf: deep water)"),
+    ("wheeler", (), "1: Wheeler stretching of the kinematics above z = 0, 0: none"),
+    ("payload_size", (3,), "the payload box's sides along its x, y, z, m"),
+    ("payload_cd", (3,), "the payload's drag coefficients along its x, y, z"),
+    ("ca", (), "the payload's added-mass coefficient (of its displaced volume)"),
+    ("cs", (), "the payload's slamming coefficient"),
+    ("ce", (), "the payload's water-exit coefficient"),
+    ("slam_depth", (), "depth of the slamming zone under the payload's bottom, m"),
+    ("wind_cd", (), "the payload's drag coefficient in air"),
+    ("wire_d", (), "the wire's diameter, m"),
+    ("wire_cn", (), "the wire's normal drag coefficient"),
+    ("wire_ct", (), "the wire's tangential drag coefficient"),
+    ("segment", (), "a wire link's length, m (the winch changes it)"),
+    ("wind_cos", (), "cosine of the wind's direction"),
+    ("wind_sin", (), "sine of the wind's direction"),
+    ("payout_speed", (), "the winch's payout speed this step, m/s"),
+    ("current_z0", (), "the current table's lowest z, m"),
+    ("current_dz", (), "the current table's spacing in z, m"),
+    ("wind_dz", (), "the wind table's spacing in height, m"),
+    ("payout_rate", (), "the payout speed's rate of change, m/s^2"),
+    ("hook_volume", (), "the hook's displaced volume, m^3"),
+    ("hook_drag_area", (), "the hook's drag coefficient times its area, m^2"),
+    ("wire_area", (), "the wire's metallic cross-section, m^2"),
+    ("dt", (), "the physics time step, s"),
+    ("wire_ca", (), "the wire's added-mass coefficient (normal to it)"),
+    ("hook_ca", (), "the hook's added-mass coefficient"),
+)
+LIFT_PARAMETERS = np.dtype([(name, np.float64, shape) for name, shape, _ in PARAMETER_FIELDS])
+"""lift_loads_kernel's parameters as one record: the kernel reads ``p.payout_speed``."""
+
+OUTPUT_FIELDS = (
+    # (name, meaning): the fields of LIFT_OUTPUTS, the diagnostics written each step
+    ("submerged_volume_m3", "the payload's submerged volume"),
+    ("submerged_fraction", "that volume over the payload's"),
+    ("depth_m", "the payload centre's depth under the local surface"),
+    ("lowest_depth_m", "the payload's lowest point's depth under the surface plane"),
+    ("buoyancy_N", "the payload's buoyancy"),
+    ("drag_x_N", "drag on the payload, world x"),
+    ("drag_y_N", "drag on the payload, world y"),
+    ("drag_z_N", "drag on the payload, world z"),
+    ("wave_x_N", "wave inertia force on the payload, world x"),
+    ("wave_y_N", "wave inertia force on the payload, world y"),
+    ("wave_z_N", "wave inertia force on the payload, world z"),
+    ("slamming_N", "the payload's slamming force, up"),
+    ("exit_N", "the payload's water-exit force, down"),
+    ("added_mass_kg", "the payload's added mass"),
+    ("surface_z_m", "the surface's elevation at the payload's centre"),
+)
+LIFT_OUTPUTS = np.dtype([(name, np.float64) for name, _ in OUTPUT_FIELDS])
+"""lift_loads_kernel's diagnostics as one record (all float64: a float view of it lines up
+with OUTPUT_INDEX, for the compiled recorder)."""
+OUTPUTS = LIFT_OUTPUTS.names
 OUTPUT_INDEX = {name: i for i, name in enumerate(OUTPUTS)}
 
 
@@ -110,20 +154,20 @@ def lift_workspace(wire_links: int, components: int, gust_terms: int) -> tuple:
 
 
 @cached_njit(refcounts=False, fastmath={"contract"})
-def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, hook, wire, xpos,
+def lift_loads_kernel(t, params, waves, current, wind_mean, gust_amp, gust, payload, hook, wire, xpos,
                       xmat, xipos, cvel, subtree_com, rootid, xfrc, mass_matrix, am_index, qpos,
                       qfrc_applied, axial, slide_qpos, slide_dof, top_links, body_mass,
-                      material_lag, top_weight, out, work):
+                      material_lag, top_weight, outputs, work):
     """Payload and wire loads into xfrc (nbody, 6), the payload's added mass into
     mass_matrix (MuJoCo's M, at the indices am_index (3,) of its translational diagonal), the
     winch's share of the wire segments' stretch rate (``wire_payout_kernel``); diagnostics into
-    out (see OUTPUTS).
+    outputs (a LIFT_OUTPUTS record). params: a LIFT_PARAMETERS record (named_record).
 
     The winch pays out into every segment alike, so that the links are not material points
     while it runs: the material at a link moves faster along the wire than the link, by
     (1 - f) u (u the payout speed, f the fraction of the segments above the link:
     material_lag = 1 - f). A change of u is then felt by the link as the inertial force
-    -m (1 - f) du/dt along the wire, down (p[payout_rate] = du/dt): without it a stop of the
+    -m (1 - f) du/dt along the wire, down (p.payout_rate = du/dt): without it a stop of the
     winch would stop all the wire at once instead of sending the stop down it as a wave.
 
     payload, hook: body ids; wire (N,) body ids of the links; the other arrays are MjData's /
@@ -131,7 +175,8 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     (xpos, xipos (nbody, 3), xmat (nbody, 9), cvel (nbody, 6), subtree_com (nbody, 3),
     rootid = body_rootid, qpos (nq,)); work: lift_workspace's arrays.
     """
-    rho, rho_air, g = p[0], p[1], p[2]
+    p, out = params[0], outputs[0]  # LIFT_PARAMETERS, LIFT_OUTPUTS
+    rho, rho_air, g = p.rho, p.rho_air, p.g
     amp, omega, kx, ky, phase = waves[0], waves[1], waves[2], waves[3], waves[5]
     n_wire = wire.shape[0]
 
@@ -148,11 +193,11 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     points, sea, kinematics_work, series, centroid, vectors, geometry, last_velocity, started = work
     # the bodies' accelerations over the last step, for the wire's and the hook's added mass
     # (0 at the first call)
-    rate = 1.0 / p[_DT] if started[0] > 0.0 else 0.0
+    rate = 1.0 / p.dt if started[0] > 0.0 else 0.0
     started[0] = 1.0
     zeta, vel, accw = sea[0], sea[1:4], sea[4:7]
     rot = xmat[payload].reshape(3, 3)
-    size = p[5:8]
+    size = p.payload_size
     volume, lowest = submerged_box(xpos[payload], rot, size, zeta0, sx, sy, centroid,
                                    geometry)
     fraction = min(volume / (size[0] * size[1] * size[2]), 1.0)
@@ -166,10 +211,10 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     points[n_wire + 1, 0] = xpos[hook, 0]
     points[n_wire + 1, 1] = xpos[hook, 1]
     points[n_wire + 1, 2] = xpos[hook, 2]
-    kinematics_kernel(points, t, waves, p[3], p[4] > 0.5, rho * g, sea, kinematics_work)
+    kinematics_kernel(points, t, waves, p.depth, p.wheeler > 0.5, rho * g, sea, kinematics_work)
     cosine_series(t, gust[0], gust[1], series)
-    wcos, wsin = p[20], p[21]
-    z0, dzc, dzw = p[23], p[24], p[25]
+    wcos, wsin = p.wind_cos, p.wind_sin
+    z0, dzc, dzw = p.current_z0, p.current_dz, p.wind_dz
 
     # ---- payload -------------------------------------------------------------------------
     vx, vy, vz = _point_velocity(cvel, subtree_com, rootid, payload, px, py, pz)
@@ -184,14 +229,15 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
         relative[1] = ucy + vel[1, n_wire] - vy
         relative[2] = vel[2, n_wire] - vz
         buoy = rho * g * volume
-        wave_inertia_force(rho, p[11], volume, accw[:, n_wire], wave)
-        slam, exit_force = splash_forces(rho, p[12], p[13], areas[2], relative[2], lowest, p[14])
+        wave_inertia_force(rho, p.ca, volume, accw[:, n_wire], wave)
+        slam, exit_force = splash_forces(rho, p.cs, p.ce, areas[2], relative[2], lowest,
+                                         p.slam_depth)
         wetted_projected_areas(xpos[payload], rot, size, zeta0, sx, sy, wet, geometry)
-        drag_force(rho, p[8:11], wet, 1.0, relative, rot, drag)
+        drag_force(rho, p.payload_cd, wet, 1.0, relative, rot, drag)
     else:
         speed = _wind_speed(wind_mean, gust_amp, series, dzw, cz)
         relative[0], relative[1], relative[2] = speed * wcos - vx, speed * wsin - vy, -vz
-        air_drag[:] = p[15]
+        air_drag[:] = p.wind_cd
         drag_force(rho_air, air_drag, areas, 1.0, relative, rot, drag)
     xfrc[payload, 0] = drag[0] + wave[0]
     xfrc[payload, 1] = drag[1] + wave[1]
@@ -202,7 +248,7 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     xfrc[payload, 3] = ay * mz - az * my
     xfrc[payload, 4] = az * mx - ax * mz
     xfrc[payload, 5] = ax * my - ay * mx
-    added = rho * p[11] * volume
+    added = rho * p.ca * volume
     for i in range(3):
         mass_matrix[am_index[i]] += added
 
@@ -215,9 +261,9 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     # the link's, rho C_A A_d / mu = 0.13 for solid steel). A link's wet fraction f: of its
     # length below the local surface (the elevation at its centre), buoyancy rho g A l f at
     # the wet part's centroid, A the rope's metallic area (fill factor x pi d^2 / 4).
-    d_w, cn_w, ct_w, seg = p[16], p[17], p[18], p[19]
-    area_w = p[_WIRE_AREA]
-    added_w = rho * p[_WIRE_CA] * math.pi * d_w * d_w / 4.0
+    d_w, cn_w, ct_w, seg = p.wire_d, p.wire_cn, p.wire_ct, p.segment
+    area_w = p.wire_area
+    added_w = rho * p.wire_ca * math.pi * d_w * d_w / 4.0
     for i in range(n_wire):
         b = wire[i]
         x, y, z = points[i, 0], points[i, 1], points[i, 2]
@@ -267,7 +313,7 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
             fz += ml * (fk * (wz - wa * ez) - added_w * (baz - ba * ez))
         lift_z = rho * g * area_w * seg * wet
         # the material's lag behind the winch (see above), up the link's axis when du/dt > 0
-        lag = body_mass[b] * material_lag[i] * p[26]
+        lag = body_mass[b] * material_lag[i] * p.payout_rate
         xfrc[b, 0] = fx + lag * ex
         xfrc[b, 1] = fy + lag * ey
         xfrc[b, 2] = fz + lift_z + lag * ez
@@ -293,8 +339,8 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     if hz < zeta[n_wire + 1]:
         ucx, ucy = _current(current, z0, dzc, hz)
         ux, uy, uz = vel[0, n_wire + 1] + ucx, vel[1, n_wire + 1] + ucy, vel[2, n_wire + 1]
-        density, hook_lift = rho, rho * g * p[27]
-        fk, added_h = rho * p[27] * (1.0 + p[_HOOK_CA]), rho * p[27] * p[_HOOK_CA]
+        density, hook_lift = rho, rho * g * p.hook_volume
+        fk, added_h = rho * p.hook_volume * (1.0 + p.hook_ca), rho * p.hook_volume * p.hook_ca
         inertia_x = fk * accw[0, n_wire + 1] - added_h * hax
         inertia_y = fk * accw[1, n_wire + 1] - added_h * hay
         inertia_z = fk * accw[2, n_wire + 1] - added_h * haz
@@ -303,7 +349,7 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
         ux, uy, uz = speed * wcos, speed * wsin, 0.0
         density, hook_lift = rho_air, 0.0
     rx, ry, rz = ux - hvx, uy - hvy, uz - hvz
-    q = 0.5 * density * p[28] * math.sqrt(rx * rx + ry * ry + rz * rz)
+    q = 0.5 * density * p.hook_drag_area * math.sqrt(rx * rx + ry * ry + rz * rz)
     xfrc[hook, 0] = q * rx + inertia_x
     xfrc[hook, 1] = q * ry + inertia_y
     xfrc[hook, 2] = q * rz + hook_lift + inertia_z
@@ -312,13 +358,14 @@ def lift_loads_kernel(t, p, waves, current, wind_mean, gust_amp, gust, payload, 
     xfrc[hook, 5] = 0.0
 
     # ---- the winch in the segments' dampers; the top links' weight less their loads ------
-    wire_payout_kernel(axial, p[22], g, slide_qpos, slide_dof, top_links, body_mass, xfrc,
+    wire_payout_kernel(axial, p.payout_speed, g, slide_qpos, slide_dof, top_links, body_mass, xfrc,
                        qpos, qfrc_applied, top_weight)
 
-    out[0], out[1], out[2], out[3] = volume, fraction, zeta0 - cz, lowest
-    out[4], out[5], out[6], out[7] = buoy, drag[0], drag[1], drag[2]
-    out[8], out[9], out[10] = wave[0], wave[1], wave[2]
-    out[11], out[12], out[13], out[14] = slam, exit_force, added, zeta0
+    out.submerged_volume_m3, out.submerged_fraction = volume, fraction
+    out.depth_m, out.lowest_depth_m, out.buoyancy_N = zeta0 - cz, lowest, buoy
+    out.drag_x_N, out.drag_y_N, out.drag_z_N = drag[0], drag[1], drag[2]
+    out.wave_x_N, out.wave_y_N, out.wave_z_N = wave[0], wave[1], wave[2]
+    out.slamming_N, out.exit_N, out.added_mass_kg, out.surface_z_m = slam, exit_force, added, zeta0
 
 
 @cached_njit(refcounts=False)

@@ -59,6 +59,7 @@ import math
 
 import numpy as np
 
+from seamujoco._compiled import named_record
 from seamujoco.environment import Environment, SpecLevel
 from seamujoco.environment.waves import BuildUp
 from seamujoco.errors import InputError
@@ -134,8 +135,7 @@ class HullLoads:
         current = env.current_velocity(np.array([[0.0, 0.0, -current_depth]]))[0]
         wind_mean, gust_amp = env.wind.amplitudes_at_height(wind_height)
         p = dict(
-            buoyancy=rho * g * hs.volume, cob_x=hs.centre_of_buoyancy[0],
-            cob_y=hs.centre_of_buoyancy[1], cob_z=hs.centre_of_buoyancy[2],
+            buoyancy=rho * g * hs.volume, centre_of_buoyancy=hs.centre_of_buoyancy,
             b44=self.roll_damping_linear, b44q=spec.roll_damping_quadratic, length=geom.length,
             wind_mean=wind_mean, wind_direction=env.wind.direction,
             rho_air=env.constants.rho_air,
@@ -147,7 +147,7 @@ class HullLoads:
             current_lateral=cur.lateral_area_m2 or geom.length * geom.draft,
             current_cx=cur.cx, current_cy=cur.cy, current_cn=cur.cn,
             drift_mode=_hull_kernel.DRIFT_MODES[spec.wave_drift])
-        self.params = np.array([p[name] for name in _hull_kernel.PARAMS], float)
+        self.params = named_record(_hull_kernel.HULL_PARAMETERS, p)
         self.wind_table, self.current_table = _table(wind), _table(cur)
         self.gust = np.vstack([gust_amp, 2.0 * math.pi * env.wind.gust_frequency,
                                env.wind.gust_phase]) if gust_amp is not None else np.zeros((3, 0))
@@ -187,10 +187,9 @@ class HullLoads:
         """From now on this current and wind (world x, y components, m/s; the wind with its
         gusts) in place of the environment's: for a model that receives the flow at a point
         over ports (a level 1-2 co-simulation model, seamujoco.cosim)."""
-        index = _hull_kernel.PARAMS.index
-        self.params[index("current_x")], self.params[index("current_y")] = current[0], current[1]
-        self.params[index("wind_mean")] = math.hypot(wind[0], wind[1])
-        self.params[index("wind_direction")] = math.atan2(wind[1], wind[0])
+        self.params["current_x"], self.params["current_y"] = current[0], current[1]
+        self.params["wind_mean"] = math.hypot(wind[0], wind[1])
+        self.params["wind_direction"] = math.atan2(wind[1], wind[0])
         self.gust[0] = 0.0
 
     def follow_heading(self) -> None:

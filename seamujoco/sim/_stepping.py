@@ -264,11 +264,11 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
     MjData's addresses. heading: (slow, x_heading (1,), step): stop before a step once the
     seakeeping frame's heading has turned by ``step`` from where the excitation was looked
     up. thrusters: (on, force, command, decay, load, body_external) for
-    thruster_step_kernel. winch: (speed, length (1,), params, segment index, links, max
-    length, min length, travel (1,), winch_kernel's arguments): at a nonzero speed each step
-    pays out speed * dt (stopping before a step that would pass a length limit) and, after
-    the first (which the operator has counted before the call), adds it to the schedule's
-    travel. lift: (params, payout index, payout-rate index, last payout (1,),
+    thruster_step_kernel. winch: (speed, length (1,), links, max length, min length, travel
+    (1,), winch_kernel's arguments): at a nonzero speed each step pays out speed * dt
+    (stopping before a step that would pass a length limit; the lift's p.segment follows)
+    and, after the first (which the operator has counted before the call), adds it to the
+    schedule's travel. lift: (params (a LIFT_PARAMETERS record), last payout (1,),
     lift_loads_kernel's arguments). blocks: (exact, *RootBlocks.arguments): the factor of M
     brought up to date after the added mass (mj_factorM where not exact), then the
     constraints projected again, as RootBlocks.refactor does. checks: (qacc, qvel): a
@@ -276,18 +276,20 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
     velocity exactly zero stops once the step is taken, before its extremes and uncounted
     (AT_REST: MuJoCo resets a diverged state, which only Python can tell from its time).
     extremes: (statistics from (s), state, sensordata, wire sensor, sling sensors (4,), top
-    slide dof, top links' weight (1,), qfrc_applied, lift outputs, slamming, exit and
-    submerged-fraction indices, payload vz dof): extremes_kernel after each step from the
+    slide dof, top links' weight (1,), qfrc_applied, lift outputs (a LIFT_OUTPUTS record),
+    payload vz dof): extremes_kernel after each step from the
     statistics' start, and the payload's last vertical speed."""
     step1, factor, step2, _, project = functions
     slow, x_heading, heading_step = heading
     on, force, command, decay, load, body_external = thrusters
-    speed, length, params, segment, links, longest, shortest, travel, winch_arguments = winch
-    lift_params, payout, payout_rate, last_payout, lift_arguments = lift
+    speed, length, links, longest, shortest, travel, winch_arguments = winch
+    lift_params, last_payout, lift_arguments = lift
+    p = lift_params[0]  # the lift kernel's LIFT_PARAMETERS
     exact, mass_matrix, addresses, saved, factor_ld, diagonal_inverse, dofs, work = blocks
     qacc, qvel = checks
     (statistics_from, state, sensors, wire_sensor, sling_sensors, top_dof, top_weight,
-     qfrc_applied, out, slam_at, exit_at, fraction_at, vz_dof) = extremes
+     qfrc_applied, outputs, vz_dof) = extremes
+    out = outputs[0]  # the lift kernel's LIFT_OUTPUTS
     for i in range(n):
         if not abs(slow[2] - x_heading[0]) < heading_step:
             return i, HEADING, t
@@ -301,14 +303,14 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
             thruster_step_kernel(force, command, decay, load, body_external)
         if speed != 0.0:
             length[0] = length[0] + speed * dt
-            params[segment] = length[0] / links
+            p.segment = length[0] / links
             winch_kernel(length[0], *winch_arguments)
         _call(step1, model, data)
         if exact:
             save_blocks(mass_matrix, addresses, saved)
         vessel_step_kernel(t, gain, *vessel_arguments)
-        lift_params[payout] = speed
-        lift_params[payout_rate] = (speed - last_payout[0]) / dt
+        p.payout_speed = speed
+        p.payout_rate = (speed - last_payout[0]) / dt
         last_payout[0] = speed
         lift_loads_kernel(t, *lift_arguments)
         if exact:
@@ -332,7 +334,7 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
             tension = _wire_tension(sensors, wire_sensor, qfrc_applied, top_dof, top_weight[0])
             extremes_kernel(state, tension, sensors[sling_sensors[0]],
                             sensors[sling_sensors[1]], sensors[sling_sensors[2]],
-                            sensors[sling_sensors[3]], out[slam_at], out[exit_at],
-                            out[fraction_at], dt, t)
+                            sensors[sling_sensors[3]], out.slamming_N, out.exit_N,
+                            out.submerged_fraction, dt, t)
             state[LAST_VZ] = qvel[vz_dof]
     return n, DONE, t

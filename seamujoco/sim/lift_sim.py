@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from seamujoco._compiled import named_record
 from seamujoco.environment import Environment, SpecLevel
 from seamujoco.environment.waves import BuildUp
 from seamujoco.hydro import _lift_kernel, wire
@@ -96,10 +97,10 @@ class LiftLoads:
             self.gust_amp = np.zeros((zw.size, 0))
             self.gust = np.zeros((2, 0))
         size = np.array(params.payload_size, float)
-        values = dict(
+        self.params = named_record(_lift_kernel.LIFT_PARAMETERS, dict(
             rho=const.rho_water, rho_air=const.rho_air, g=const.g, depth=depth,
-            wheeler=float(env.stretching == "wheeler"), size_x=size[0], size_y=size[1],
-            size_z=size[2], cd_x=c.drag[0], cd_y=c.drag[1], cd_z=c.drag[2], ca=c.added_mass,
+            wheeler=float(env.stretching == "wheeler"), payload_size=size,
+            payload_cd=c.drag, ca=c.added_mass,
             cs=c.slamming, ce=c.exit, slam_depth=c.slam_depth_fraction * size[2],
             wind_cd=c.wind_drag, wire_d=params.wire_diameter, wire_cn=c.wire_drag_normal,
             wire_ct=c.wire_drag_tangential, segment=params.wire_length / params.segments,
@@ -108,18 +109,15 @@ class LiftLoads:
             current_dz=zc[1] - zc[0], wind_dz=zw[1] - zw[0], payout_rate=0.0,
             hook_volume=params.hook_displacement, hook_drag_area=params.hook_drag,
             wire_area=params.wire_metallic_area, dt=model.opt.timestep,
-            wire_ca=c.wire_added_mass, hook_ca=c.hook_added_mass)
-        self.params = np.array([values[name] for name in _lift_kernel.PARAMS], float)
-        self.out = np.zeros(len(_lift_kernel.OUTPUTS))
+            wire_ca=c.wire_added_mass, hook_ca=c.hook_added_mass))
+        self.outputs = np.zeros(1, _lift_kernel.LIFT_OUTPUTS)
+        self.out = self.outputs.view(np.float64)  # the same numbers, by OUTPUT_INDEX
         dof = self.h.payload_dof
         self.am_index = np.array([
             model.M_rowadr[dof + i] + list(model.M_colind[
                 model.M_rowadr[dof + i]:model.M_rowadr[dof + i] + model.M_rownnz[dof + i]]
             ).index(dof + i) for i in range(3)], dtype=np.int64)
         self.rootid = np.asarray(model.body_rootid, dtype=np.int64)
-        index = _lift_kernel.PARAM_INDEX
-        self._segment, self._payout = index["segment"], index["payout_speed"]
-        self._payout_rate = index["payout_rate"]
         self._last_payout = 0.0
         self.axial = np.zeros((3, self.h.axial_segments))  # the segments' k, B, c'
         self._axial_arguments = (model.opt.timestep, *params.axial_arguments(), self.axial)
@@ -130,7 +128,7 @@ class LiftLoads:
             h.payload, h.hook, h.wire_ids, d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com,
             self.rootid, d.xfrc_applied, d.M, self.am_index, d.qpos, d.qfrc_applied,
             self.axial, h.slide_qpos, h.slide_dofs, h.top_links, model.body_mass,
-            h.material_lag, h.top_weight, self.out,
+            h.material_lag, h.top_weight, self.outputs,
             _lift_kernel.lift_workspace(h.wire_ids.shape[0], self.waves.shape[1],
                                         self.gust.shape[1]))
         self._limit_arguments = (self.axial, h.slide_inverse_weight, model.opt.timestep,
@@ -176,13 +174,12 @@ class LiftLoads:
         self.wind_mean[:] = speed
         self.gust_amp[:] = 0.0
         if speed > 0.0:
-            index = _lift_kernel.PARAM_INDEX
-            self.params[index["wind_cos"]] = wind[0] / speed
-            self.params[index["wind_sin"]] = wind[1] / speed
+            self.params["wind_cos"] = wind[0] / speed
+            self.params["wind_sin"] = wind[1] / speed
 
     def _follow_length(self) -> None:
         p, length = self.p, self.length
-        self.params[self._segment] = length / p.segments
+        self.params["segment"] = length / p.segments
         wire.axial_coefficients(length, *self._axial_arguments)
         wire.set_segment_limits(*self._limit_arguments)
 
@@ -191,7 +188,7 @@ class LiftLoads:
         .set_wire_length), with the links, stiffness and dampers following it, in one
         compiled call (the winch moves it every step of a lowering)."""
         self.length = length
-        self.params[self._segment] = length / self.p.segments
+        self.params["segment"] = length / self.p.segments
         _lift_kernel.winch_kernel(float(length), *self._winch_arguments)
 
     def pay_out(self, delta: float) -> None:
@@ -203,8 +200,8 @@ class LiftLoads:
         """The loads of the step about to be taken with ``payout_speed`` (once per step: the
         change of the payout speed since the last call is the winch's acceleration)."""
         self.build_up.follow(t)
-        self.params[self._payout] = payout_speed
-        self.params[self._payout_rate] = (payout_speed - self._last_payout) / self.model.opt.timestep
+        self.params["payout_speed"] = payout_speed
+        self.params["payout_rate"] = (payout_speed - self._last_payout) / self.model.opt.timestep
         self._last_payout = payout_speed
         _lift_kernel.lift_loads_kernel(t, *self._arguments)
         if self.compensator is not None:  # the gas pushes the sheave up (the slide's -axis)
@@ -227,7 +224,7 @@ class LiftLoads:
         surface, submerged fraction, buoyancy, wave, drag, added-mass, slamming and exit forces
         (the loads of the step just taken), a passive compensator's stroke (m below
         mid-stroke), crane tip position."""
-        m, d, h, o = self.model, self.data, self.h, self.out
+        m, d, h, o = self.model, self.data, self.h, self.outputs[0]
         q = m.jnt_qposadr[m.body_jntadr[h.payload]]
         out = {"wire_tension_N": lift.wire_tension(d, h)}
         for i, adr in enumerate(h.sling_sensors):
@@ -238,18 +235,17 @@ class LiftLoads:
             out[f"payload_v{axis}_m_s"] = float(v)
         for k, v in zip(("qw", "qx", "qy", "qz"), d.qpos[q + 3:q + 7], strict=True):
             out[f"payload_{k}"] = float(v)
-        ix = _lift_kernel.OUTPUT_INDEX
-        out["payload_depth_m"] = float(o[ix["depth_m"]])
-        out["submerged_fraction"] = float(o[ix["submerged_fraction"]])
-        out["buoyancy_N"] = float(o[ix["buoyancy_N"]])
+        out["payload_depth_m"] = float(o["depth_m"])
+        out["submerged_fraction"] = float(o["submerged_fraction"])
+        out["buoyancy_N"] = float(o["buoyancy_N"])
         for name in ("wave", "drag"):
             for axis in "xyz":
-                out[f"{name}_force_{axis}_N"] = float(o[ix[f"{name}_{axis}_N"]])
-        added = -o[ix["added_mass_kg"]] * d.qacc[h.payload_dof:h.payload_dof + 3]
+                out[f"{name}_force_{axis}_N"] = float(o[f"{name}_{axis}_N"])
+        added = -o["added_mass_kg"] * d.qacc[h.payload_dof:h.payload_dof + 3]
         for axis, v in zip("xyz", added, strict=True):
             out[f"added_mass_force_{axis}_N"] = float(v)
-        out["slamming_force_N"] = float(o[ix["slamming_N"]])
-        out["exit_force_N"] = float(o[ix["exit_N"]])
+        out["slamming_force_N"] = float(o["slamming_N"])
+        out["exit_force_N"] = float(o["exit_N"])
         if self.compensator is not None:
             out["compensator_stroke_m"] = float(d.qpos[self.compensator[0]])
         mujoco.mj_kinematics(m, d)  # the tip where it is now, not at the step's start

@@ -26,7 +26,7 @@ from seamujoco.control.heave import HeaveCompensator, MotionReferenceUnit
 from seamujoco.conventions import rng_for
 from seamujoco.environment import Environment
 from seamujoco.errors import InputError, check_memory
-from seamujoco.hydro import _lift_kernel, hull_loads
+from seamujoco.hydro import hull_loads
 from seamujoco.hydro.vessel import vessel_data
 from seamujoco.interrupt import pending
 from seamujoco.model import lift
@@ -38,7 +38,6 @@ from seamujoco.sim.stability import check_time_step, unstable_remedy
 from seamujoco.sim.vessel_sim import VesselSimulation
 
 _COMPARE = {">=": operator.ge, "<=": operator.le, ">": operator.gt, "<": operator.lt}
-_OUT = _lift_kernel.OUTPUT_INDEX
 
 
 def lift_parameters(sc: Scenario) -> lift.LiftParameters:
@@ -122,9 +121,9 @@ class LiftOperator:
         if name == "time_s":
             return d.time
         if name == "payload_depth_m":
-            return float(ld.out[_OUT["depth_m"]])
+            return float(ld.outputs["depth_m"][0])
         if name == "submerged_fraction":
-            return float(ld.out[_OUT["submerged_fraction"]])
+            return float(ld.outputs["submerged_fraction"][0])
         if name == "payload_z_m":
             return float(d.xpos[ld.h.payload][2])
         if name == "wire_length_m":
@@ -238,8 +237,6 @@ class _Extremes:
 
     def __init__(self) -> None:
         self.state = _stepping.new_extremes()
-        self._slam, self._exit = _OUT["slamming_N"], _OUT["exit_N"]
-        self._fraction = _OUT["submerged_fraction"]
         self.landing_velocity = None  # payload's vertical speed (m/s) when it first touched
         self.contact_force = 0.0  # largest normal force (N) on the payload from deck / seabed
 
@@ -275,11 +272,11 @@ class _Extremes:
             self.contact_force = max(self.contact_force, total)
         self.last_vz = vz
 
-    def update(self, tension: float, slings, out: np.ndarray, dt: float, t: float) -> None:
+    def update(self, tension: float, slings, out, dt: float, t: float) -> None:
         """After each step at time t: tension (N), the four sling tensions, the lift kernel's
-        outputs (seamujoco.sim._stepping.extremes_kernel)."""
-        _stepping.extremes_kernel(self.state, tension, *slings, out[self._slam],
-                                  out[self._exit], out[self._fraction], dt, t)
+        outputs (a LIFT_OUTPUTS record; seamujoco.sim._stepping.extremes_kernel)."""
+        _stepping.extremes_kernel(self.state, tension, *slings, out["slamming_N"],
+                                  out["exit_N"], out["submerged_fraction"], dt, t)
 
 
 def recorded_summary(out_dir: Path, digest: str) -> dict | None:
@@ -376,7 +373,7 @@ def _divergence(m, d, time_s: float, log: _WarningLog, channel: str | None = Non
 
 def run(scenario: Scenario, out_dir, *, force: bool = False, progress: bool | None = None,
         plots: bool | None = None, compiled: bool = True) -> RunResult:
-    """Run ``scenario`` and write its outputs into ``out_dir`` (see README). ``progress``:
+    """Run ``scenario`` and write its outputs into ``out_dir`` (README: Quick start). ``progress``:
     a progress bar on stderr (default: when stderr is a terminal). SIGINT and SIGTERM, from
     the start (the model build included), end the stepping with status "interrupted".
     ``compiled``: the steps between control instants in compiled code where they can be
@@ -433,14 +430,13 @@ class _CompiledSteps:
         self._no_thrusters = (False, np.zeros(0), np.zeros(0), np.zeros(0), np.zeros((0, 6)),
                               sim.body_external)
         self._heading = (hull.slow, self.x_heading, hull_loads.HEADING_STEP)
-        self._lift = (lift_loads.params, lift_loads._payout, lift_loads._payout_rate,
-                      self.last_payout, lift_loads._arguments)
+        self._lift = (lift_loads.params, self.last_payout, lift_loads._arguments)
         self._blocks = (sim.blocks.exact, *sim.blocks.arguments)
         self._checks = (d.qacc, d.qvel)
         self._extremes = (statistics_from, extremes.state, d.sensordata,
                           int(h.segment_sensors[0]), np.array(h.sling_sensors, dtype=np.int64),
-                          int(h.slide_dofs[0]), h.top_weight, d.qfrc_applied, lift_loads.out,
-                          extremes._slam, extremes._exit, extremes._fraction, h.payload_dof + 2)
+                          int(h.slide_dofs[0]), h.top_weight, d.qfrc_applied,
+                          lift_loads.outputs, h.payload_dof + 2)
 
     def ready(self) -> bool:
         """Whether the steps to come need nothing but the state."""
@@ -468,9 +464,8 @@ class _CompiledSteps:
         thrusters = (self._no_thrusters if plant is None else
                      (True, plant.force, plant.command, plant.decay(m.opt.timestep),
                       plant._load, sim.body_external))
-        winch = (sim.payout_speed, self.length, lift_loads.params, lift_loads._segment,
-                 lift_loads.p.segments, driver.max_length, driver.min_length, self.travel,
-                 lift_loads._winch_arguments)
+        winch = (sim.payout_speed, self.length, lift_loads.p.segments, driver.max_length,
+                 driver.min_length, self.travel, lift_loads._winch_arguments)
         ran, why, after = _stepping.advance_kernel(
             n, d.time, m.opt.timestep, self.functions, m._address, d._address, self._heading,
             thrusters, winch, sim._gain,
@@ -548,7 +543,7 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
         def after_step(now: float) -> None:
             if now >= statistics_from:
                 extremes.update(lift.wire_tension(d, handles), (sensors[a0], sensors[a1],
-                                sensors[a2], sensors[a3]), loads.out, dt, now)
+                                sensors[a2], sensors[a3]), loads.outputs[0], dt, now)
                 if d.ncon:
                     extremes.contact(m, d, box, qvel[vz_dof])
                 else:
