@@ -1,10 +1,10 @@
-"""The README's time-step claim, enforced (issue 27): the paper's three cases at the default
-0.005 s against 0.0025 s (bench/convergence_dt.py's statistics): the mean, standard deviation
-and maximum of the wire and sling tensions in air, in the splash zone and submerged, and the
-largest wire tension, within TOLERANCE; the largest slamming force within SLAM_TOLERANCE in
-the Hs 1 m cases. In Hs 2.5 m the slamming peak is not converged at 0.005 s (1.99 kN against
-3.02 at 0.0025 s and 3.03 at 0.00125 s, measured): the README says so, and a slamming
-figure of a steep sea wants 0.0025 s."""
+"""The time-step claim of docs/benchmarks.md, enforced (issue 27): the paper's three cases at
+the default 0.005 s against 0.0025 s (bench/convergence_dt.py's statistics): the mean,
+standard deviation and maximum of the wire and sling tensions in air, in the splash zone and
+submerged, and the largest wire tension, within TOLERANCE; the largest slamming force within
+SLAM_TOLERANCE in the Hs 1 m cases. In Hs 2.5 m the slamming peak is not converged at 0.005
+s (1.99 kN against 3.02 at 0.0025 s and 3.03 at 0.00125 s, measured): docs/benchmarks.md
+says so, and a slamming figure of a steep sea wants 0.0025 s."""
 
 import sys
 from pathlib import Path

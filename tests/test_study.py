@@ -398,8 +398,8 @@ def test_wave_headings_are_given_relative_to_the_bow():
 
 
 @pytest.mark.slow  # the whole of study_ahc.toml: 36 cases of 120 s on two workers, 1 min
-def test_study_ahc_gives_the_allowable_sea_states_the_readme_states(tmp_path):
-    """README: landing at 0.2 m/s against a 0.3 m/s limit, allowable Hs 1.0 m without heave
+def test_study_ahc_gives_the_allowable_sea_states_the_docs_state(tmp_path):
+    """docs/features.md: landing at 0.2 m/s against a 0.3 m/s limit, allowable Hs 1.0 m without heave
     compensation and the grid's largest, 3.0 m, with it."""
     from seamujoco.cli import main
 
