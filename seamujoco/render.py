@@ -97,10 +97,8 @@ class Scene:
         import mujoco
 
         from seamujoco.environment import Environment
-        from seamujoco.hydro.vessel import vessel_data
         from seamujoco.scenario.load import scenario_from_dict
-        from seamujoco.sim.runner import lift_parameters, payload_coefficients
-        from seamujoco.sim.vessel_sim import VesselSimulation
+        from seamujoco.sim.from_scenario import plant
 
         self.mujoco = mujoco
         run_dir = Path(run_dir)
@@ -168,10 +166,7 @@ class Scene:
                                     meshname="sea_below", contype=0, conaffinity=0, mass=0.0,
                                     rgba=[0.2, 0.45, 0.6, 0.3])
 
-        sim = VesselSimulation(vessel_data(sc.vessel, water_depth=sc.sea.water_depth_m),
-                               self.env, sc.solver.timestep_s, sc.solver.integrator,
-                               lift_params=lift_parameters(sc),
-                               lift_coefficients=payload_coefficients(sc), decorate=decorate)
+        sim = plant(sc, self.env, decorate=decorate)
         self.model, self.data, self.lift = sim.model, sim.data, sim.lift
         if self.qpos.shape[1] != self.model.nq:
             raise InputError(f"render: {run_dir}: replay.npz holds poses of {self.qpos.shape[1]} "

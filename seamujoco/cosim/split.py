@@ -9,11 +9,11 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from seamujoco.hydro.vessel import vessel_data
+from seamujoco.control.operator import LiftOperator
 from seamujoco.model import lift
 from seamujoco.sim.dp_loop import DPSimulation
+from seamujoco.sim.from_scenario import dp_for, plant, vessel_for
 from seamujoco.sim.lift_sim import winch
-from seamujoco.sim.runner import LiftOperator, lift_parameters, payload_coefficients
 from seamujoco.sim.vessel_sim import VesselSimulation
 
 # the lift model's vessel body tracks the received motion at this natural frequency (rad/s),
@@ -21,23 +21,12 @@ from seamujoco.sim.vessel_sim import VesselSimulation
 _TRACKING = 30.0
 
 
-def _vessel(sc, env):
-    return vessel_data(sc.vessel, rho=env.constants.rho_water, g=env.constants.g,
-                       water_depth=env.water_depth)
-
-
-def _with_lift(sc, env) -> VesselSimulation:
-    return VesselSimulation(_vessel(sc, env), env, sc.solver.timestep_s, sc.solver.integrator,
-                            lift_params=lift_parameters(sc),
-                            lift_coefficients=payload_coefficients(sc))
-
-
 def vessel_alone(sc, env) -> tuple[VesselSimulation, DPSimulation]:
     """The hull without the lift, with the mass and centre of gravity the hull body has in
     the monolithic model (the lift's weight and inertia arrive as the crane-base load), and
     its DP."""
-    whole = _with_lift(sc, env)
-    hull = VesselSimulation(_vessel(sc, env), env, sc.solver.timestep_s, sc.solver.integrator)
+    whole = plant(sc, env)
+    hull = VesselSimulation(vessel_for(sc, env), env, sc.solver.timestep_s, sc.solver.integrator)
     b, wb = hull.handles.body, whole.handles.body
     hull.model.body_mass[b] = whole.model.body_mass[wb]
     hull.model.body_ipos[b] = whole.model.body_ipos[wb]
@@ -45,8 +34,7 @@ def vessel_alone(sc, env) -> tuple[VesselSimulation, DPSimulation]:
     mujoco.mj_forward(hull.model, hull.data)
     if sc.starts_on_steady_state():
         hull.start_on_steady_state()
-    tp = sc.sea.tp_s or sc.sea.wave_period_s or 10.0
-    return hull, DPSimulation(hull, sc.dp, peak_period=tp, seed=sc.seed)
+    return hull, dp_for(sc, hull)
 
 
 class DrivenLift:
@@ -59,7 +47,7 @@ class DrivenLift:
     times heavier instead left the mass matrix so ill-conditioned that the wire bounced.)"""
 
     def __init__(self, sc, env) -> None:
-        self.sim = sim = _with_lift(sc, env)
+        self.sim = sim = plant(sc, env)
         self.loads = sim.lift
         self.operator = LiftOperator(sc, sim)
         m, h = sim.model, sim.handles

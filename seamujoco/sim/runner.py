@@ -1,10 +1,9 @@
 """A scenario run end to end: scenario -> Environment -> model -> step loop -> recorder ->
 outputs (seamujoco.outputs).
 
-The plant is the vessel with the lift in MuJoCo (seamujoco.sim.vessel_sim); the DP
-(seamujoco.sim.dp_loop) and the lift operator below are the controllers: the operator carries
-out the scenario's schedule, moving the winch speed at the winch's acceleration and the crane's
-servo targets at its slewing and luffing rates.
+The plant is the vessel with the lift in MuJoCo (seamujoco.sim.vessel_sim), built from the
+scenario by seamujoco.sim.from_scenario; the DP (seamujoco.sim.dp_loop) and the crane operator
+(seamujoco.control.operator) are the controllers.
 """
 
 from __future__ import annotations
@@ -13,7 +12,6 @@ import gc
 import hashlib
 import json
 import math
-import operator
 import signal
 import time
 from dataclasses import dataclass, field
@@ -22,197 +20,24 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from seamujoco.control.heave import HeaveCompensator, MotionReferenceUnit
-from seamujoco.conventions import rng_for
+from seamujoco.control.operator import LiftOperator
 from seamujoco.environment import Environment
 from seamujoco.errors import InputError, check_memory
 from seamujoco.hydro import hull_loads
-from seamujoco.hydro.vessel import vessel_data
 from seamujoco.interrupt import pending
 from seamujoco.model import lift
-from seamujoco.scenario.schema import Scenario, parse_condition, to_input_dict
+from seamujoco.scenario.schema import Scenario, to_input_dict
 from seamujoco.sim import _stepping
 from seamujoco.sim.dp_loop import DPSimulation
-from seamujoco.sim.lift_sim import PayloadCoefficients
+from seamujoco.sim.from_scenario import dp_for, plant, vessel_for
 from seamujoco.sim.stability import check_time_step, unstable_remedy
 from seamujoco.sim.vessel_sim import VesselSimulation
-
-_COMPARE = {">=": operator.ge, "<=": operator.le, ">": operator.gt, "<": operator.lt}
-
-
-def lift_parameters(sc: Scenario) -> lift.LiftParameters:
-    """The lifting system of a scenario (SI, radians)."""
-    c, w, s, p = sc.cable, sc.crane, sc.slings, sc.payload
-    return lift.LiftParameters(
-        crane_base=tuple(sc.vessel.named_points[w.base_point]), crane_height=w.height_m,
-        boom_length=w.boom_length_m, wire_length=c.length_m, segments=c.segments,
-        axial_segments=c.axial_segments, shortest_length=sc.shortest_wire_length(),
-        wire_diameter=c.diameter_m, wire_fill_factor=c.fill_factor,
-        wire_mass_per_length=c.mass_per_length_kg_m, wire_ea=c.ea_N,
-        wire_damping_ratio=c.damping_ratio, wire_joint_damping=c.joint_damping_N_m_s_rad,
-        hook_mass=c.hook_mass_kg, hook_volume=c.hook_volume_m3,
-        hook_drag_area=c.hook_drag_area_m2, sling_length=s.length_m, sling_ea=s.ea_N,
-        payload_size=tuple(p.size_m), payload_mass=p.mass_kg, compensator=_compensator(sc),
-        payload_cog=tuple(p.centre_of_gravity_m), slew=w.slew_rad, luff=w.luff_rad)
-
-
-def _compensator(sc: Scenario) -> lift.PassiveCompensator | None:
-    w = sc.winch
-    if w.compensation != "passive":
-        return None
-    return lift.PassiveCompensator(
-        stroke=w.compensator_stroke_m, area=w.compensator_piston_area_m2,
-        volume=w.compensator_gas_volume_m3, index=w.compensator_polytropic_index,
-        damping=w.compensator_damping_N_s_m, mass=w.compensator_mass_kg)
-
-
-def payload_coefficients(sc: Scenario) -> PayloadCoefficients:
-    p, c = sc.payload, sc.cable
-    return PayloadCoefficients(drag=tuple(p.drag), added_mass=p.added_mass, slamming=p.slamming,
-                               exit=p.exit, slam_depth_fraction=p.slam_depth_fraction,
-                               wire_drag_normal=c.drag_normal,
-                               wire_drag_tangential=c.drag_tangential, wind_drag=p.wind_drag,
-                               wire_added_mass=c.added_mass,
-                               hook_added_mass=c.hook_added_mass)
 
 
 def scenario_digest(sc: Scenario) -> str:
     """SHA-256 of the scenario's content (what decides whether a folder holds this run)."""
     text = json.dumps(to_input_dict(sc), sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()
-
-
-class LiftOperator:
-    """The crane driver: carries out the schedule. Each event fires once, at its time or when
-    its condition first holds; the winch speed follows the command at the winch's
-    acceleration, the servo targets move towards the commanded angles at the crane's rates."""
-
-    def __init__(self, sc: Scenario, sim: VesselSimulation) -> None:
-        self.sc, self.sim = sc, sim
-        # (event, (variable, comparison, value) or None for a timed one), parsed once
-        self.pending = [(e, None if e.when is None else parse_condition(e.when))
-                        for e in sc.schedule]
-        self.speed_command = 0.0
-        self.slew_command, self.luff_command = sc.crane.slew_rad, sc.crane.luff_rad
-        m = sim.model
-        self.servo = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{j}_servo")
-                      for j in ("slew", "luff")]
-        self.max_length = sc.winch_max_length()
-        self.acceleration, self.min_length = sc.winch.acceleration_m_s2, sc.winch.min_length_m
-        self.slew_rate, self.luff_rate = sc.crane.slew_rate_rad_s, sc.crane.luff_rate_rad_s
-        self.stop = False
-        self.servo_moving = True  # until both servo targets are reached; an event restarts it
-        self.compensator = None
-        self.reference_speed = 0.0
-        self.reference_travel = 0.0  # m of hook travel the schedule has asked for, > 0 down
-        w = sc.winch
-        if w.compensation == "active":
-            mru = MotionReferenceUnit(w.mru_lag_s, w.mru_noise_m_s, m.opt.timestep,
-                                      rng_for(sc.seed, "mru"))
-            self.compensator = HeaveCompensator(mru, w.compensation_gain_per_s,
-                                                w.max_speed_m_s, w.acceleration_m_s2,
-                                                m.opt.timestep)
-            self._tip_velocity = np.zeros(6)
-        self.log: list[dict] = []
-
-    def value(self, name: str) -> float:
-        """A schedule condition's variable now (seamujoco.scenario.schema.parse_condition)."""
-        d, ld = self.sim.data, self.sim.lift
-        if name == "time_s":
-            return d.time
-        if name == "payload_depth_m":
-            return float(ld.outputs["depth_m"][0])
-        if name == "submerged_fraction":
-            return float(ld.outputs["submerged_fraction"][0])
-        if name == "payload_z_m":
-            return float(d.xpos[ld.h.payload][2])
-        if name == "wire_length_m":
-            return ld.length
-        return lift.wire_tension(d, ld.h)  # wire_tension_N
-
-    def _fire(self, event, now: float) -> None:
-        d = self.sim.data
-        if event.action == "winch":
-            self.speed_command = event.speed_m_s
-        elif event.action == "slew":
-            self.slew_command = event.angle_rad
-        elif event.action == "luff":
-            self.luff_command = event.angle_rad
-        elif event.action == "hold":
-            self.speed_command = 0.0
-            self.slew_command, self.luff_command = (float(d.ctrl[i]) for i in self.servo)
-        else:
-            self.stop = True
-        self.servo_moving = True
-        self.log.append({"time_s": now, "action": event.action,
-                         "trigger": event.when if event.when else f"at_s = {event.at_s}"})
-
-    def winch_command(self) -> float:
-        """The speed the winch is asked for now (m/s): the compensator's before the winch's
-        limits, or the schedule's."""
-        return self.speed_command if self.compensator is None else self.compensator.command
-
-    def compensation_summary(self, steps: int) -> dict | None:
-        """For summary.json: the mode and the time (s) and fraction of the ``steps`` steps
-        run in which the winch's speed or acceleration limit held the active compensator
-        back; the time a passive one spent on an end stop."""
-        w = self.sc.winch
-        if w.compensation == "passive":
-            return {"mode": "passive", "stroke_m": w.compensator_stroke_m,
-                    "end_stop_s": self.sim.lift.end_stop_steps * self.sim.model.opt.timestep}
-        if self.compensator is None:
-            return None
-        saturated = self.compensator.saturated_steps
-        return {"mode": "active", "saturated_s": saturated * self.sim.model.opt.timestep,
-                "saturated_fraction": saturated / steps if steps else 0.0,
-                "mru_lag_s": w.mru_lag_s, "gain_per_s": w.compensation_gain_per_s}
-
-    def update(self) -> None:
-        """Before each physics step."""
-        sim, d, dt = self.sim, self.sim.data, self.sim.model.opt.timestep
-        for entry in list(self.pending) if self.pending else ():
-            event, condition = entry
-            if condition is None:
-                due = d.time >= event.at_s - 1e-9
-            else:
-                name, op, value = condition
-                due = _COMPARE[op](self.value(name), value)
-            if due:
-                self._fire(event, d.time)
-                self.pending.remove(entry)
-        # winch: speed towards the command at the acceleration, stopped at the length limits;
-        # with heave compensation that speed is the hook's reference and the compensator's
-        # command on top of it is what the winch runs at
-        speed = sim.payout_speed if self.compensator is None else self.reference_speed
-        if speed != self.speed_command:
-            step = self.acceleration * dt
-            speed += min(max(self.speed_command - speed, -step), step)
-        if self.compensator is not None:
-            self.reference_speed = speed
-            tip = sim.lift.h.tip_site
-            mujoco.mj_objectVelocity(sim.model, d, mujoco.mjtObj.mjOBJ_SITE, tip,
-                                     self._tip_velocity, 0)
-            speed = self.compensator.update(float(d.site_xpos[tip, 2]),
-                                            float(self._tip_velocity[5]), sim.lift.length,
-                                            speed)
-        if speed != 0.0:
-            length = sim.lift.length + speed * dt
-            if (speed > 0 and length > self.max_length) or (speed < 0 and length < self.min_length):
-                speed = self.speed_command = 0.0
-        sim.payout_speed = speed
-        # how far the operator means to have moved the hook: the schedule's speed, before
-        # the compensation; the hook's heave is its motion about that
-        self.reference_travel += (speed if self.compensator is None
-                                  else self.reference_speed) * dt
-        # crane: servo targets at the slewing and luffing rates
-        if self.servo_moving:
-            self.servo_moving = False
-            for actuator, target, rate in ((self.servo[0], self.slew_command, self.slew_rate),
-                                           (self.servo[1], self.luff_command, self.luff_rate)):
-                now = d.ctrl[actuator]
-                if now != target:
-                    d.ctrl[actuator] = now + min(max(target - now, -rate * dt), rate * dt)
-                    self.servo_moving = True
 
 
 @dataclass
@@ -484,24 +309,18 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
     _check_folder(out_dir, digest, force)
     sc = scenario
     env = Environment.realise(sc)
-    vessel = vessel_data(sc.vessel, rho=sc.constants.rho_water, g=sc.constants.g,
-                         water_depth=sc.sea.water_depth_m)
+    vessel = vessel_for(sc, env)
     dt = sc.solver.timestep_s
-    params = lift_parameters(sc)
-    sim = VesselSimulation(vessel, env, dt, sc.solver.integrator, lift_params=params,
-                           lift_coefficients=payload_coefficients(sc))
+    sim = plant(sc, env, vessel=vessel)
     if sc.starts_on_steady_state():
         sim.start_on_steady_state()
-    tp = sc.sea.tp_s or sc.sea.wave_period_s or 10.0
-    dp = DPSimulation(sim, sc.dp, peak_period=tp, seed=sc.seed)
+    dp = dp_for(sc, sim)
     driver = LiftOperator(sc, sim)
     recorder = outputs.Recorder(sim, driver)
     sim.forward()  # the loads at the start: for the stability check and the first row
 
     def build(step: float):
-        trial = VesselSimulation(vessel, env, step, sc.solver.integrator,
-                                 lift_params=lift_parameters(sc),
-                                 lift_coefficients=payload_coefficients(sc))
+        trial = plant(sc, env, step, vessel)
         trial.forward()
         return trial.model, trial.data
 

@@ -48,7 +48,7 @@ def run_case(scenario_json: str, folder: str) -> dict:
 
 def static_sling_tension(sc) -> float:
     """Each sling's tension (N) with the payload hanging still in air: M g / (4 cos a)."""
-    from seamujoco.sim.runner import lift_parameters
+    from seamujoco.sim.from_scenario import lift_parameters
 
     p = lift_parameters(sc)
     return p.payload_mass * sc.constants.g / (4.0 * p.sling_drop / p.sling_length)

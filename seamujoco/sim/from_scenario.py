@@ -1,0 +1,76 @@
+"""A scenario's physics, mapped in one place: the vessel's data, the lifting system's
+parameters, the payload's coefficients and the DP, and the plant built from them. ``run``,
+``render``, ``cosim`` and ``study`` all take them from here, so that a key read differently
+in two places cannot happen.
+
+The vessel takes its constants and depth from the shared environment it will sit in: the
+values every other model sees."""
+
+from __future__ import annotations
+
+from seamujoco.environment import Environment
+from seamujoco.hydro.vessel import VesselData, vessel_data
+from seamujoco.model import lift
+from seamujoco.scenario import Scenario
+from seamujoco.sim.dp_loop import DPSimulation
+from seamujoco.sim.lift_sim import PayloadCoefficients
+from seamujoco.sim.vessel_sim import VesselSimulation
+
+
+def vessel_for(sc: Scenario, env: Environment) -> VesselData:
+    """The vessel's hull, mass, hydrostatics and hydrodynamic database in ``env``."""
+    return vessel_data(sc.vessel, rho=env.constants.rho_water, g=env.constants.g,
+                       water_depth=env.water_depth)
+
+
+def lift_parameters(sc: Scenario) -> lift.LiftParameters:
+    """The lifting system of a scenario (SI, radians)."""
+    c, w, s, p = sc.cable, sc.crane, sc.slings, sc.payload
+    return lift.LiftParameters(
+        crane_base=tuple(sc.vessel.named_points[w.base_point]), crane_height=w.height_m,
+        boom_length=w.boom_length_m, wire_length=c.length_m, segments=c.segments,
+        axial_segments=c.axial_segments, shortest_length=sc.shortest_wire_length(),
+        wire_diameter=c.diameter_m, wire_fill_factor=c.fill_factor,
+        wire_mass_per_length=c.mass_per_length_kg_m, wire_ea=c.ea_N,
+        wire_damping_ratio=c.damping_ratio, wire_joint_damping=c.joint_damping_N_m_s_rad,
+        hook_mass=c.hook_mass_kg, hook_volume=c.hook_volume_m3,
+        hook_drag_area=c.hook_drag_area_m2, sling_length=s.length_m, sling_ea=s.ea_N,
+        payload_size=tuple(p.size_m), payload_mass=p.mass_kg, compensator=_compensator(sc),
+        payload_cog=tuple(p.centre_of_gravity_m), slew=w.slew_rad, luff=w.luff_rad)
+
+
+def _compensator(sc: Scenario) -> lift.PassiveCompensator | None:
+    w = sc.winch
+    if w.compensation != "passive":
+        return None
+    return lift.PassiveCompensator(
+        stroke=w.compensator_stroke_m, area=w.compensator_piston_area_m2,
+        volume=w.compensator_gas_volume_m3, index=w.compensator_polytropic_index,
+        damping=w.compensator_damping_N_s_m, mass=w.compensator_mass_kg)
+
+
+def payload_coefficients(sc: Scenario) -> PayloadCoefficients:
+    """The payload's and the wire's hydrodynamic coefficients."""
+    p, c = sc.payload, sc.cable
+    return PayloadCoefficients(drag=tuple(p.drag), added_mass=p.added_mass, slamming=p.slamming,
+                               exit=p.exit, slam_depth_fraction=p.slam_depth_fraction,
+                               wire_drag_normal=c.drag_normal,
+                               wire_drag_tangential=c.drag_tangential, wind_drag=p.wind_drag,
+                               wire_added_mass=c.added_mass,
+                               hook_added_mass=c.hook_added_mass)
+
+
+def plant(sc: Scenario, env: Environment, dt: float | None = None,
+          vessel: VesselData | None = None, **options) -> VesselSimulation:
+    """The vessel with its lift for ``sc`` in ``env``, at the time step ``dt`` (default the
+    scenario's); ``vessel``: its data where already made; ``options``: VesselSimulation's."""
+    return VesselSimulation(vessel or vessel_for(sc, env), env,
+                            sc.solver.timestep_s if dt is None else dt, sc.solver.integrator,
+                            lift_params=lift_parameters(sc),
+                            lift_coefficients=payload_coefficients(sc), **options)
+
+
+def dp_for(sc: Scenario, sim: VesselSimulation) -> DPSimulation:
+    """The DP of ``sc`` on ``sim``'s vessel, its wave filter tuned to the sea's peak period."""
+    peak_period = sc.sea.tp_s or sc.sea.wave_period_s or 10.0
+    return DPSimulation(sim, sc.dp, peak_period=peak_period, seed=sc.seed)
