@@ -174,6 +174,18 @@ def _fmt(value: Any) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
+def _dotted(path: tuple) -> str:
+    """A key's path as the file writes it: a.b.c, a part that is not a bare key (a space, a
+    newline, any control character) quoted as TOML quotes it, so that the error stays one
+    line."""
+    parts = []
+    for part in path:
+        text = str(part)
+        bare = text and all(c.isascii() and (c.isalnum() or c in "_-") for c in text)
+        parts.append(text if bare else json.dumps(text, ensure_ascii=False))
+    return ".".join(parts)
+
+
 def format_validation_error(exc: ValidationError, data: dict, model: type[BaseModel]) -> str:
     """One line: ``key = value: rule`` for the first problem (and how many more there are)."""
     err = exc.errors()[0]
@@ -185,11 +197,11 @@ def format_validation_error(exc: ValidationError, data: dict, model: type[BaseMo
         msg = msg.removeprefix("Value error, ")
         key, _, rule = msg.partition(": ")
         path = (*loc, *key.split("."))
-        dotted = ".".join(str(p) for p in path)
+        dotted = _dotted(path)
         value = _value_at(data, path)
         text = f"{dotted}: {rule}" if value is None else f"{dotted} = {_fmt(value)}: {rule}"
     else:
-        dotted = ".".join(str(p) for p in loc)
+        dotted = _dotted(loc)
         value = _value_at(data, loc)
         if kind == "extra_forbidden":
             allowed = _fields_of(model, loc[:-1])

@@ -21,7 +21,7 @@ from seamujoco.scenario import Scenario
 from seamujoco.sim import vessel_sim
 from seamujoco.sim.runner import scenario_digest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 QUICK = ROOT / "scenarios" / "quick.toml"
 
 

@@ -239,7 +239,7 @@ def test_any_study_sweep_loads_or_is_one_input_error(tmp_path, axes):
 
     from seamujoco.study.spec import load_study
 
-    quick = Path(__file__).resolve().parents[1] / "scenarios" / "quick.toml"
+    quick = Path(__file__).resolve().parents[2] / "scenarios" / "quick.toml"
     lines = [f'base = "{quick}"', "[sweep]", "[sweep.axes]"]
     for key, values in axes.items():
         shown = ", ".join(repr(v).lower() if isinstance(v, bool) else

@@ -16,7 +16,7 @@ import copy
 import mujoco
 import numpy as np
 import pytest
-from test_lift_in_water import P, base_for  # the lift and its base for a payload height
+from helpers.fixed_base import P, base_for
 
 from seamujoco import Environment
 from seamujoco.sim.lift_sim import LiftSimulation, winch

@@ -15,7 +15,7 @@ from seamujoco.cli import main
 from seamujoco.outputs import read_csv
 from seamujoco.sim.runner import run
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 QUICK = ROOT / "scenarios" / "quick.toml"
 DT = 0.005  # quick.toml's step
 

@@ -19,7 +19,7 @@ from seamujoco.study.runner import allowable_table, group_extremes, run_study
 from seamujoco.study.simplified import simplified_method, tz_from_tp
 from seamujoco.study.spec import StudySpec
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 QUICK = ROOT / "scenarios" / "study_quick.toml"
 
 

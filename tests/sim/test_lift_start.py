@@ -11,7 +11,7 @@ import pytest
 
 from seamujoco.cli import main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 G = 9.81
 
 

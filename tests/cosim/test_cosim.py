@@ -38,7 +38,7 @@ from seamujoco.cosim.run import detect_levels, read_structure  # noqa: E402
 from seamujoco.errors import InputError  # noqa: E402
 from seamujoco.outputs import read_csv  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 QUICK = ROOT / "scenarios" / "quick.toml"
 WAVEZONE = ROOT / "scenarios" / "paper_wavezone_hs1_tp7.toml"
 

@@ -13,7 +13,7 @@ from seamujoco import Environment, load_scenario
 from seamujoco.cli import main
 from seamujoco.errors import InputError
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 QUICK = ROOT / "scenarios" / "quick.toml"
 
 GOOD = """
@@ -166,7 +166,7 @@ def test_show_scenario_says_where_each_value_comes_from(tmp_path, capsys):
     a 90 m ship including quick.toml shows that its radii come from quick.toml."""
     from seamujoco.cli import main
 
-    quick = Path(__file__).resolve().parents[1] / "scenarios" / "quick.toml"
+    quick = Path(__file__).resolve().parents[2] / "scenarios" / "quick.toml"
     ship = tmp_path / "ship.toml"
     ship.write_text(f'include = "{quick}"\n[vessel]\nhull = "ship"\nlength_m = 90.0\n')
     assert main(["run", str(ship), "--show-scenario"]) == 0
@@ -191,7 +191,7 @@ def test_a_database_built_for_other_mass_properties_is_refused(tmp_path, capsys,
     database serves it (its A, B and X do not depend on them)."""
     from seamujoco.cli import main
 
-    quick = Path(__file__).resolve().parents[1] / "scenarios" / "quick.toml"
+    quick = Path(__file__).resolve().parents[2] / "scenarios" / "quick.toml"
     case = tmp_path / "case.toml"
     case.write_text(f'include = "{quick}"\nduration_s = 0.5\n[vessel]\n{key} = {value}\n')
     out = tmp_path / "out"
@@ -217,7 +217,7 @@ def test_a_study_out_that_is_a_file_is_one_line(tmp_path, capsys):
 
     out = tmp_path / "results"
     out.write_text("mine")
-    study = Path(__file__).resolve().parents[1] / "scenarios" / "study_quick.toml"
+    study = Path(__file__).resolve().parents[2] / "scenarios" / "study_quick.toml"
     assert main(["study", str(study), "--out", str(out)]) == 2
     assert "is a file, not a folder" in capsys.readouterr().err
     assert out.read_text() == "mine"
@@ -226,7 +226,7 @@ def test_a_study_out_that_is_a_file_is_one_line(tmp_path, capsys):
 def test_an_ascii_terminal_shows_a_non_ascii_title_escaped(tmp_path):
     """LC_ALL=C, PYTHONUTF8=0: the title prints with its non-ASCII letters escaped, exit 0
     (it was an internal error)."""
-    quick = Path(__file__).resolve().parents[1] / "scenarios" / "quick.toml"
+    quick = Path(__file__).resolve().parents[2] / "scenarios" / "quick.toml"
     case = tmp_path / "utf.toml"
     case.write_text(f'include = "{quick}"\ntitle = "L\u00f8ft \u2013 20 t"\n', encoding="utf-8")
     env = {k: v for k, v in __import__("os").environ.items() if k not in ("PYTHONIOENCODING",)}

@@ -16,7 +16,7 @@ from seamujoco.errors import InputError
 from seamujoco.scenario import load_scenario, scenario_from_dict
 from seamujoco.scenario.schema import to_input_dict
 
-QUICK = Path(__file__).resolve().parents[1] / "scenarios" / "quick.toml"
+QUICK = Path(__file__).resolve().parents[2] / "scenarios" / "quick.toml"
 
 
 def _float_leaves(data: dict, path=()) -> list[tuple]:
@@ -238,3 +238,16 @@ def test_kernels_compile_where_numba_has_nowhere_to_cache():
     with pytest.raises(RuntimeError, match="cannot cache"):
         njit(cache=True)(namespace["twice"])
     assert cached_njit()(namespace["twice"])(1.5) == 3.0
+
+
+@pytest.mark.parametrize("key, shown", [("\n", '"\\n"'), ("a b", '"a b"'), ("høyde", '"høyde"')])
+def test_a_key_that_is_no_bare_key_is_quoted_in_its_one_line(key, shown):
+    """A quoted TOML key may hold a newline: the error names it as the file writes it, on one
+    line (hypothesis found a study axis "\\n" whose message broke in two)."""
+    from seamujoco.errors import InputError
+    from seamujoco.scenario.load import scenario_from_dict
+
+    with pytest.raises(InputError) as caught:
+        scenario_from_dict({"sea": {key: 1.0}}, "s.toml")
+    message = str(caught.value)
+    assert "\n" not in message and message.startswith(f"s.toml: sea.{shown} = 1.0: unknown key")

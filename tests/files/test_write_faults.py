@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 LIMIT_BYTES = 2000
 """Larger than nothing, smaller than every file a command writes but the WAMIT inputs."""
 

@@ -15,7 +15,7 @@ from seamujoco import Environment
 from seamujoco.cli import main
 from seamujoco.render import RenderOptions, Scene, render
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 QUICK = ROOT / "scenarios" / "quick.toml"
 
 

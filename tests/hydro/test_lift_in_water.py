@@ -7,20 +7,13 @@ import math
 import mujoco
 import numpy as np
 import pytest
+from helpers.fixed_base import P, base_for
 
 from seamujoco import Environment
 from seamujoco.model import lift
 from seamujoco.sim.lift_sim import LiftSimulation
 
 RHO, G = 1025.0, 9.81
-P = lift.LiftParameters()
-HANG = P.crane_base[2] + P.crane_height - (P.wire_length + math.sqrt(P.sling_length**2 - 0.5)
-                                           + 0.5)
-
-
-def base_for(centre_z):
-    """Crane base height that puts the payload's centre at ``centre_z`` (boom horizontal)."""
-    return (0.0, 0.0, centre_z - HANG)
 
 
 def wire_buoyancy(sim):

@@ -224,7 +224,7 @@ def test_hull_info_draws_the_drift_and_refuses_a_plot_that_is_not_a_png(tmp_path
 
     from seamujoco.cli import main
 
-    scenario = str(Path(__file__).resolve().parents[1] / "scenarios"
+    scenario = str(Path(__file__).resolve().parents[2] / "scenarios"
                    / "paper_lowering_hs2p5_tp10.toml")
     png = tmp_path / "drift.png"
     assert main(["hull", "info", scenario, "--plot", str(png)]) == 0
@@ -250,7 +250,7 @@ def test_the_barge_drift_has_converged_with_the_panel_size():
     from seamujoco import load_scenario
     from seamujoco.hydro import rao
 
-    scenario = load_scenario(Path(__file__).resolve().parents[1] / "scenarios" / "quick.toml")
+    scenario = load_scenario(Path(__file__).resolve().parents[2] / "scenarios" / "quick.toml")
     omegas = np.array([0.9, 1.05, 1.25])  # 7.0, 6.0 and 5.0 s, on the database's grid
     beam = [math.pi / 2]
     shipped = vessel_data(scenario.vessel, RHO, G)

@@ -16,7 +16,7 @@ import seamujoco
 from seamujoco import Environment, load_scenario
 from seamujoco.cli import main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 QUICK = ROOT / "scenarios" / "quick.toml"
 RHO, G = 1025.0, 9.81
 

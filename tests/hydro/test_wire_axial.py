@@ -1,10 +1,10 @@
 """The wire's axial dynamics (issue 17): the lumped-mass wire against the continuum theory and
-against MoorDyn with the same wire, hook, sling and payload data (tests/moordyn_peer.py), in
+against MoorDyn with the same wire, hook, sling and payload data (tests/helpers/moordyn_peer.py), in
 air and fully submerged, at 20, 100 and 500 m of wire."""
 
 import math
 
-import moordyn_peer as peer
+import helpers.moordyn_peer as peer
 import numpy as np
 import pytest
 
