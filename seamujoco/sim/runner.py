@@ -301,6 +301,138 @@ class _CompiledSteps:
         return int(ran), int(why), float(after)
 
 
+class _StepLoop:
+    """The run's steps. At each control instant the operator and the DP act; then the steps
+    up to the next control instant or record go in one compiled call where they need
+    nothing of Python (_CompiledSteps), else one step in Python. After each: the extremes,
+    the record where one is due, and the checks that end a run as unstable. ``status``,
+    ``failure`` and ``done`` (the steps completed with a finite state) say how it ended."""
+
+    def __init__(self, sim: VesselSimulation, dp: DPSimulation, driver: LiftOperator,
+                 recorder, extremes: _Extremes, log: _WarningLog, bar,
+                 statistics_from: float, record_every: int, compiled: bool) -> None:
+        self.sim, self.dp, self.driver = sim, dp, driver
+        self.recorder, self.extremes, self.log, self.bar = recorder, extremes, log, bar
+        self.statistics_from, self.record_every = statistics_from, record_every
+        m = sim.model
+        self.dt = m.opt.timestep
+        self.box = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "payload_box")
+        self.vz_dof = sim.lift.h.payload_dof + 2
+        self.fast = (_CompiledSteps(sim, dp, driver, extremes, statistics_from, self.box)
+                     if compiled else None)
+        self.status, self.failure = "completed", None
+        self.done = 0
+
+    def _unstable(self, failure: dict) -> None:
+        self.status, self.failure = "unstable", failure
+
+    def _after_step(self, now: float) -> None:
+        """The extremes after a step, from the statistics' start."""
+        if now < self.statistics_from:
+            return
+        m, d, loads = self.sim.model, self.sim.data, self.sim.lift
+        sensors = d.sensordata
+        a0, a1, a2, a3 = loads.h.sling_sensors
+        self.extremes.update(lift.wire_tension(d, loads.h), (sensors[a0], sensors[a1],
+                             sensors[a2], sensors[a3]), loads.outputs[0], self.dt, now)
+        if d.ncon:
+            self.extremes.contact(m, d, self.box, d.qvel[self.vz_dof])
+        else:
+            self.extremes.last_vz = d.qvel[self.vz_dof]
+
+    def _record_after(self, k: int) -> bool:
+        """The record after step k where one is due; False (and the failure) if it found one."""
+        if (k + 1) % self.record_every == 0:
+            m, d = self.sim.model, self.sim.data
+            bad = self.recorder.record()
+            # a reset in the very first step leaves the time at dt as usual: the count
+            if bad is not None or _was_reset(d):
+                self._unstable(_divergence(m, d, d.time, self.log, bad))
+                return False
+            self.bar.advance_to(d.time)
+        return True
+
+    def run(self, steps: int, stop: dict) -> None:
+        m, d = self.sim.model, self.sim.data
+        bad = self.recorder.record()  # the start, as sim.forward() left it (the step redoes it)
+        if bad is not None:
+            self._unstable(_divergence(m, d, d.time, self.log, bad))
+        total = steps if self.failure is None else 0
+        k = 0
+        while k < total:
+            if stop["signal"]:
+                self.status = "interrupted"
+                self.failure = {"signal": stop["signal"], "time_s": d.time}
+                break
+            self.driver.update()
+            self.dp.observe(k)  # at a control instant: measure and command
+            if self.fast is not None and self.fast.ready():
+                k, then = self._compiled_steps(k, total)
+                if then == "stop":
+                    break
+                if then == "next":
+                    continue
+                # "python": this very step needs Python (a heading update, a winch limit)
+            if not self._python_step(k):
+                break
+            self.done = k = k + 1
+            if self.driver.stop:
+                break
+        if self.failure is None and (_was_reset(d) or not (math.isfinite(d.qpos.sum())
+                                                           and math.isfinite(d.qvel.sum()))):
+            self._unstable(_divergence(m, d, d.time, self.log))
+            self.done -= 1
+        if self.status in ("completed", "interrupted"):
+            self.dp.observe(self.done)  # the controller's row at the last instant, as the others
+
+    def _compiled_steps(self, k: int, total: int) -> tuple[int, str]:
+        """The steps up to the next control instant or record, in one compiled call; the
+        step count after them and what comes next: "next" (the next control instant),
+        "python" (this step needs Python) or "stop" (a failure)."""
+        d, dp, dt = self.sim.data, self.dp, self.dt
+        n = min(dp.steps_per_control - k % dp.steps_per_control,
+                self.record_every - k % self.record_every, total - k)
+        if dp.thrusters is None:
+            dp.apply_direct()
+        ran, why, after = self.fast.advance(n)
+        k += ran
+        # as in the Python steps, a step counts once its record (where one is due) passed
+        self.done = k - 1 if why == _stepping.DONE else k
+        if why == _stepping.NON_FINITE:
+            self._unstable(_divergence(self.sim.model, d, after + dt, self.log,
+                                       step_start=after))
+            return k, "stop"
+        if why in (_stepping.HEADING, _stepping.WINCH_LIMIT):
+            # the next step needs Python: the next pass takes it, or this one if none ran
+            return k, "next" if ran else "python"
+        if why == _stepping.AT_REST:  # taken, not yet counted: a reset, or at rest
+            if d.time < after - 0.5 * dt:
+                self._unstable(_divergence(self.sim.model, d, after, self.log,
+                                           step_start=after - dt))
+                return k, "stop"
+            self._after_step(d.time)
+            k += 1
+        if not self._record_after(k - 1):
+            return k, "stop"
+        self.done = k
+        return k, "next"
+
+    def _python_step(self, k: int) -> bool:
+        """Step k in Python (the DP's thrusters, the plant's step); False on a failure."""
+        d = self.sim.data
+        started = d.time
+        self.dp.step_plant()
+        # MuJoCo resets a non-finite state (time back to 0) and warns; a non-finite
+        # acceleration is caught here before it reaches the state
+        now = d.time
+        if now < started + 0.5 * self.dt or not math.isfinite(d.qacc[0]):
+            self._unstable(_divergence(self.sim.model, d, started + self.dt, self.log,
+                                       step_start=started))
+            return False
+        self._after_step(now)
+        return self._record_after(k)
+
+
 def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
          plots: bool | None, stop: dict, log: _WarningLog, compiled: bool) -> RunResult:
     from seamujoco import outputs
@@ -326,8 +458,7 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
 
     check_time_step(sim.model, sim.data, dt, build)
     extremes = _Extremes()
-    m, d, loads = sim.model, sim.data, sim.lift
-    declarations = [sim.loads.declaration, loads.declaration]
+    declarations = [sim.loads.declaration, sim.lift.declaration]
     fingerprint = env.fingerprint()
     steps = round(sc.duration_s / dt)
     record_every = round(sc.output.record_period_s / dt)
@@ -340,115 +471,22 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
         raise KeyboardInterrupt
     _prepare_folder(out_dir)  # only now: bad input found while building leaves it untouched
 
-    status, failure = "completed", None
     cpu0, wall0 = time.process_time(), time.perf_counter()
     bar = outputs.progress_bar(sc.duration_s, progress)
-    sensors, qacc, qvel = d.sensordata, d.qacc, d.qvel  # views of MjData's fixed buffers
-    a0, a1, a2, a3 = loads.h.sling_sensors
-    handles = loads.h
-    box = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "payload_box")
-    vz_dof = loads.h.payload_dof + 2
     statistics_start, statistics_reason = sc.statistics_start()
-    statistics_from = statistics_start - 1e-9
-    done = 0  # steps completed with a finite state
+    loop = _StepLoop(sim, dp, driver, recorder, extremes, log, bar, statistics_start - 1e-9,
+                     record_every, compiled)
     # Python's cycle collector would scan the growing record tables over and over (3 % of
     # a long run) for cycles the loop does not make: off while stepping
     collecting = gc.isenabled()
     gc.disable()
     try:
-        bad = recorder.record()  # the start, as sim.forward() left it (the step redoes it)
-        if bad is not None:
-            status, failure = "unstable", _divergence(m, d, d.time, log, bad)
-        def after_step(now: float) -> None:
-            if now >= statistics_from:
-                extremes.update(lift.wire_tension(d, handles), (sensors[a0], sensors[a1],
-                                sensors[a2], sensors[a3]), loads.outputs[0], dt, now)
-                if d.ncon:
-                    extremes.contact(m, d, box, qvel[vz_dof])
-                else:
-                    extremes.last_vz = qvel[vz_dof]
-
-        def record_after(k: int):
-            """The record after step k where one is due; the failure if it found one."""
-            if (k + 1) % record_every == 0:
-                bad = recorder.record()
-                # a reset in the very first step leaves the time at dt as usual: the count
-                if bad is not None or _was_reset(d):
-                    return _divergence(m, d, d.time, log, bad)
-                bar.advance_to(d.time)
-            return None
-
-        fast = (_CompiledSteps(sim, dp, driver, extremes, statistics_from, box)
-                if compiled else None)
-        total = steps if failure is None else 0
-        k = 0
-        while k < total:
-            if stop["signal"]:
-                status = "interrupted"
-                failure = {"signal": stop["signal"], "time_s": d.time}
-                break
-            driver.update()
-            dp.observe(k)  # at a control instant: measure and command
-            if fast is not None and fast.ready():
-                # the steps up to the next control instant or record, in one compiled call
-                n = min(dp.steps_per_control - k % dp.steps_per_control,
-                        record_every - k % record_every, total - k)
-                if dp.thrusters is None:
-                    dp.apply_direct()
-                ran, why, after = fast.advance(n)
-                k += ran
-                # as in the Python steps, a step counts once its record (where one is due)
-                # passed
-                done = k - 1 if why == _stepping.DONE else k
-                if why == _stepping.NON_FINITE:
-                    status, failure = "unstable", _divergence(m, d, after + dt, log,
-                                                             step_start=after)
-                    break
-                if why in (_stepping.HEADING, _stepping.WINCH_LIMIT):
-                    if ran:
-                        continue  # the next step needs Python: the next pass takes it
-                    # this very step needs Python (a heading update, a winch limit): below
-                else:
-                    if why == _stepping.AT_REST:  # taken, not yet counted: a reset, or at rest
-                        if d.time < after - 0.5 * dt:
-                            status, failure = "unstable", _divergence(m, d, after, log,
-                                                                     step_start=after - dt)
-                            break
-                        after_step(d.time)
-                        k += 1
-                    failure = record_after(k - 1)
-                    if failure is not None:
-                        status = "unstable"
-                        break
-                    done = k
-                    continue
-            started = d.time
-            dp.step_plant()
-            # MuJoCo resets a non-finite state (time back to 0) and warns; a non-finite
-            # acceleration is caught here before it reaches the state
-            now = d.time
-            if now < started + 0.5 * dt or not math.isfinite(qacc[0]):
-                status, failure = "unstable", _divergence(m, d, started + dt, log,
-                                                         step_start=started)
-                break
-            after_step(now)
-            failure = record_after(k)
-            if failure is not None:
-                status = "unstable"
-                break
-            done = k = k + 1
-            if driver.stop:
-                break
-        if failure is None and (_was_reset(d) or not (math.isfinite(d.qpos.sum())
-                                                      and math.isfinite(d.qvel.sum()))):
-            status, failure = "unstable", _divergence(m, d, d.time, log)
-            done -= 1
-        if status in ("completed", "interrupted"):
-            dp.observe(done)  # the controller's row at the last instant, as the others
+        loop.run(steps, stop)
     finally:
         bar.close()
         if collecting:
             gc.enable()
+    status, failure, done = loop.status, loop.failure, loop.done
     cpu, wall = time.process_time() - cpu0, time.perf_counter() - wall0
 
     seen = [dec for dec in declarations if dec.fingerprint != fingerprint]
