@@ -19,13 +19,17 @@ import math
 import shutil
 import sysconfig
 import tempfile
-import uuid
 import zipfile
 from pathlib import Path
-from xml.dom.minidom import parseString
-from xml.etree.ElementTree import Element, SubElement, tostring
+from xml.etree.ElementTree import Element, SubElement
 
 from seamujoco.cosim import ports
+from seamujoco.cosim.description import (
+    fmi2_model_description,
+    fmi3_model_description,
+    write_osp_model_description,
+    write_xml,
+)
 from seamujoco.errors import InputError
 from seamujoco.outputs import naming_failures, replacing, write_atomic
 
@@ -82,107 +86,6 @@ def _python_path() -> str:
     return "\n".join(dict.fromkeys(paths)) + "\n"
 
 
-def _model_description(slave, model: str) -> bytes:
-    """FMI 2.0 modelDescription.xml of a slave instance: every port with its unit and
-    description; outputs listed in Outputs and InitialUnknowns."""
-    from pythonfmu import Fmi2Causality
-
-    root = Element("fmiModelDescription", {
-        "fmiVersion": "2.0", "modelName": model, "guid": "{" + str(uuid.uuid4()) + "}",
-        "description": type(slave).description, "author": "seamujoco",
-        "generationTool": "seamujoco fmu (pythonfmu runtime)",
-        "variableNamingConvention": "structured", "numberOfEventIndicators": "0"})
-    SubElement(root, "CoSimulation", {
-        "modelIdentifier": model, "needsExecutionTool": "true",
-        "canHandleVariableCommunicationStepSize": "true", "canInterpolateInputs": "false",
-        "canBeInstantiatedOnlyOncePerProcess": "false", "canGetAndSetFMUstate": "false",
-        "canSerializeFMUstate": "false", "canNotUseMemoryManagementFunctions": "true"})
-    unit_definitions(root, slave.units.values())
-    SubElement(root, "DefaultExperiment", {"startTime": "0", "stepSize": "0.01"})
-    variables = SubElement(root, "ModelVariables")
-    outputs = []
-    for index, var in enumerate(slave.vars.values(), start=1):
-        causality = var.causality.name
-        attrib = {"name": var.name, "valueReference": str(var.value_reference),
-                  "description": var.description or "", "causality": causality,
-                  "variability": var.variability.name}
-        if causality == "output":
-            attrib["initial"] = "calculated"
-            outputs.append(index)
-        node = SubElement(variables, "ScalarVariable", attrib)
-        kind = type(var).__name__
-        typed = {}
-        if causality == Fmi2Causality.input.name:
-            start = var.getter()
-            typed["start"] = (repr(float(start)) if kind == "Real" else
-                              str(int(start)) if kind == "Integer" else str(start))
-        if kind == "Real":
-            typed["unit"] = slave.units[var.value_reference]
-        SubElement(node, kind, typed)
-    structure = SubElement(root, "ModelStructure")
-    out_node = SubElement(structure, "Outputs")
-    init_node = SubElement(structure, "InitialUnknowns")
-    for index in outputs:
-        SubElement(out_node, "Unknown", {"index": str(index)})
-        SubElement(init_node, "Unknown", {"index": str(index)})
-    return parseString(tostring(root, "UTF-8")).toprettyxml(encoding="UTF-8")
-
-
-def unit_definitions(root: Element, names) -> None:
-    """The UnitDefinitions of a model description (FMI 2 and 3 alike): each unit in
-    ``names`` once, with its SI base units from ports.UNITS."""
-    units = SubElement(root, "UnitDefinitions")
-    for name in sorted(set(names)):
-        unit = SubElement(units, "Unit", {"name": name})
-        SubElement(unit, "BaseUnit", {k: str(v) for k, v in ports.UNITS[name].items()})
-
-
-def _groups(slave) -> dict[str, list[str]]:
-    """OSP variable groups: the wave components (one group each, inside "waves"), the
-    constants, and each query point's position and flow."""
-    names = [v.name for v in slave.vars.values()]
-    groups: dict[str, list[str]] = {}
-    constants = [n for n in names
-                 if n in {c[0] for c in (*ports.CONSTANTS, *ports.SEA_SCALARS)}]
-    if constants:
-        groups["constants"] = constants
-    for name in names:
-        head = name.split(".")[0]
-        if "." in name and (head.startswith(("wave_", "point_")) or head in (
-                "hull_current", "hull_wind", "payload_flow", "vessel", "crane_load",
-                "crane_base", "payload", "crane_tip", "dp")):
-            groups.setdefault(head, []).append(name)
-    return groups
-
-
-def _osp_model_description(slave, path: Path) -> None:
-    root = Element("OspModelDescription", {
-        "xmlns": "https://open-simulation-platform.com/OspModelDescription/1.0.0",
-        "version": "1.0"})
-    node = SubElement(root, "VariableGroups")
-    groups = _groups(slave)
-    waves = [g for g in groups if g.startswith("wave_")]
-    if waves:
-        all_waves = SubElement(node, "Generic", {"name": "waves"})
-        for g in waves:
-            wave = SubElement(all_waves, "Generic", {"name": g})
-            for v in groups[g]:
-                SubElement(wave, "Variable", {"ref": v})
-    for g, members in groups.items():
-        if g.startswith("wave_"):
-            continue
-        group = SubElement(node, "Generic", {"name": g})
-        for v in members:
-            SubElement(group, "Variable", {"ref": v})
-    _write_xml(path, root)
-
-
-def _write_xml(path: Path, root: Element) -> None:
-    """``root`` as an indented UTF-8 XML file, written whole or not at all."""
-    with replacing(Path(path)) as tmp:
-        tmp.write_bytes(parseString(tostring(root, "UTF-8")).toprettyxml(encoding="UTF-8"))
-
-
 def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str], fmi: int = 2
               ) -> Path:
     """Write the FMU of ``kind`` ("environment", "vessel", "lift") to ``out`` with
@@ -217,14 +120,14 @@ def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str], fmi: 
             from seamujoco.cosim import fmi3
 
             slave = fmi3.EnvironmentSlave3(instance_name="description", resources=str(res))
-            description = fmi3.model_description(slave, model)
+            description = fmi3_model_description(slave, model)
             platform = "x86_64-linux"
         else:
             from seamujoco.cosim import slaves
 
             slave = getattr(slaves, _SLAVES[model])(instance_name="description",
                                                     resources=str(res))
-            description = _model_description(slave, model)
+            description = fmi2_model_description(slave, model)
             platform = "linux64"
         binary = next((runtime / "resources" / "binaries" / platform).glob("*.so"))
         with replacing(out, ".part") as tmp_out, \
@@ -235,7 +138,7 @@ def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str], fmi: 
                 if f.is_file() and "__pycache__" not in f.parts:
                     fmu.write(f, (Path("resources") / f.relative_to(res)).as_posix())
         if fmi == 2:  # FMI 3's arrays are the groups
-            _osp_model_description(slave, out.with_name(f"{model}_OspModelDescription.xml"))
+            write_osp_model_description(slave, out.with_name(f"{model}_OspModelDescription.xml"))
     return out
 
 
@@ -370,7 +273,7 @@ def write_structure(path: Path, simulators: dict[str, str], connections, step: f
         c = SubElement(conns, "VariableConnection")
         SubElement(c, "Variable", {"simulator": a, "name": va})
         SubElement(c, "Variable", {"simulator": b, "name": vb})
-    _write_xml(path, root)
+    write_xml(path, root)
 
 
 MAX_COMMUNICATION_STEPS = 10_000_000

@@ -24,17 +24,13 @@ is x1, y1, z1, x2, ...
 from __future__ import annotations
 
 import json
-import uuid
 from dataclasses import dataclass
 from pathlib import Path
-from xml.dom.minidom import parseString
-from xml.etree.ElementTree import Element, SubElement, tostring
 
 import numpy as np
 from pythonfmu3 import Fmi3Slave
 
 from seamujoco.cosim import ports
-from seamujoco.cosim.build import unit_definitions
 
 
 @dataclass(frozen=True)
@@ -165,42 +161,3 @@ class EnvironmentSlave3(ports.EnvironmentClock, Fmi3Slave):
 
     def setup_experiment(self, start_time):
         self.time = float(start_time)
-
-
-def model_description(slave: EnvironmentSlave3, model: str) -> bytes:
-    """FMI 3.0 modelDescription.xml of a slave instance: every port with its unit,
-    description and dimensions; outputs listed as Output and InitialUnknown."""
-    root = Element("fmiModelDescription", {
-        "fmiVersion": "3.0", "modelName": model,
-        "instantiationToken": "{" + str(uuid.uuid4()) + "}",
-        "description": type(slave).description, "author": "seamujoco",
-        "generationTool": "seamujoco fmu (pythonfmu3 runtime)",
-        "variableNamingConvention": "structured"})
-    SubElement(root, "CoSimulation", {
-        "modelIdentifier": model, "needsExecutionTool": "true",
-        "canBeInstantiatedOnlyOncePerProcess": "false", "canGetAndSetFMUState": "false",
-        "canSerializeFMUState": "false", "canHandleVariableCommunicationStepSize": "true",
-        "providesIntermediateUpdate": "false", "hasEventMode": "false"})
-    unit_definitions(root, [p.unit for p in slave.table if p.unit])
-    SubElement(root, "DefaultExperiment", {"startTime": "0", "stepSize": "0.01"})
-    variables = SubElement(root, "ModelVariables")
-    for ref, port in enumerate(slave.table):
-        attrib = {"name": port.name, "valueReference": str(ref),
-                  "description": port.description, "causality": port.causality,
-                  "variability": port.variability}
-        if port.unit:
-            attrib["unit"] = port.unit
-        if port.causality == "output":
-            attrib["initial"] = "calculated"
-        if port.causality == "input":
-            start = slave.get_float64([ref])
-            attrib["start"] = " ".join(repr(float(v)) for v in start)
-        node = SubElement(variables, port.kind, attrib)
-        for extent in port.shape:
-            SubElement(node, "Dimension", {"start": str(extent)})
-    structure = SubElement(root, "ModelStructure")
-    outputs = [str(ref) for ref, port in enumerate(slave.table) if port.causality == "output"]
-    for kind in ("Output", "InitialUnknown"):
-        for ref in outputs:
-            SubElement(structure, kind, {"valueReference": ref})
-    return parseString(tostring(root, "UTF-8")).toprettyxml(encoding="UTF-8")
