@@ -157,7 +157,7 @@ class HullLoads:
         self.waves = np.vstack([wv.amplitude, wv.omega, wv.kx, wv.ky, wv.phase])
         self.build_up = BuildUp(self.waves[0], env.build_up)
         self._direction = wv.direction
-        self._x_heading = math.nan
+        self.excitation_heading = math.nan  # the heading X was last looked up at, rad
         self._xre = np.zeros((len(wv), 6))
         self._xim = np.zeros((len(wv), 6))
         self._drift = np.zeros((len(wv), 3))
@@ -173,7 +173,7 @@ class HullLoads:
     def _update_excitation(self, heading: float) -> None:
         """X (K, 6) of each component at its heading relative to the vessel; recomputed when
         the heading has turned by more than 0.5 degree."""
-        if abs(heading - self._x_heading) < HEADING_STEP:
+        if abs(heading - self.excitation_heading) < HEADING_STEP:
             return
         relative = self._direction - heading
         x = self.db.excitation_coefficients(self.waves[1], relative)
@@ -181,7 +181,7 @@ class HullLoads:
         self._xim[:] = x.imag
         if self.wave_drift != "none":
             self._drift[:] = self.db.drift_coefficients(self.waves[1], relative)
-        self._x_heading = heading
+        self.excitation_heading = heading
 
     def set_flow(self, current, wind) -> None:
         """From now on this current and wind (world x, y components, m/s; the wind with its

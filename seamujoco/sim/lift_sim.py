@@ -118,12 +118,12 @@ class LiftLoads:
                 model.M_rowadr[dof + i]:model.M_rowadr[dof + i] + model.M_rownnz[dof + i]]
             ).index(dof + i) for i in range(3)], dtype=np.int64)
         self.rootid = np.asarray(model.body_rootid, dtype=np.int64)
-        self._last_payout = 0.0
+        self.last_payout = 0.0  # the payout speed of the last step, m/s (its rate follows)
         self.axial = np.zeros((3, self.h.axial_segments))  # the segments' k, B, c'
         self._axial_arguments = (model.opt.timestep, *params.axial_arguments(), self.axial)
         h, d = self.h, data
         # the kernel's arrays after t: views into MjData and our own, the same every step
-        self._arguments = (
+        self.kernel_arguments = (
             self.params, self.waves, self.current, self.wind_mean, self.gust_amp, self.gust,
             h.payload, h.hook, h.wire_ids, d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com,
             self.rootid, d.xfrc_applied, d.M, self.am_index, d.qpos, d.qfrc_applied,
@@ -133,8 +133,9 @@ class LiftLoads:
                                         self.gust.shape[1]))
         self._limit_arguments = (self.axial, h.slide_inverse_weight, model.opt.timestep,
                                  h.slide_joints, model.jnt_solref, model.jnt_solimp)
-        self._winch_arguments = (lift.wire_length_arguments(model, data, h, params),
-                                 self._axial_arguments, self._limit_arguments)
+        # winch_kernel's arguments after the length (the compiled steps pay out with them)
+        self.winch_arguments = (lift.wire_length_arguments(model, data, h, params),
+                                self._axial_arguments, self._limit_arguments)
         self.length = lift.wire_length(model, self.h, params)
         self._follow_length()
         self.compensator = None  # (qpos address, dof address, charge N) of a passive one
@@ -189,7 +190,7 @@ class LiftLoads:
         compiled call (the winch moves it every step of a lowering)."""
         self.length = length
         self.params["segment"] = length / self.p.segments
-        _lift_kernel.winch_kernel(float(length), *self._winch_arguments)
+        _lift_kernel.winch_kernel(float(length), *self.winch_arguments)
 
     def pay_out(self, delta: float) -> None:
         """The winch between two steps: ``delta`` m more unstretched wire (negative: hauled
@@ -201,9 +202,9 @@ class LiftLoads:
         change of the payout speed since the last call is the winch's acceleration)."""
         self.build_up.follow(t)
         self.params["payout_speed"] = payout_speed
-        self.params["payout_rate"] = (payout_speed - self._last_payout) / self.model.opt.timestep
-        self._last_payout = payout_speed
-        _lift_kernel.lift_loads_kernel(t, *self._arguments)
+        self.params["payout_rate"] = (payout_speed - self.last_payout) / self.model.opt.timestep
+        self.last_payout = payout_speed
+        _lift_kernel.lift_loads_kernel(t, *self.kernel_arguments)
         if self.compensator is not None:  # the gas pushes the sheave up (the slide's -axis)
             adr, dof, charge = self.compensator
             c = self.p.compensator

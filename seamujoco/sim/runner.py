@@ -255,7 +255,7 @@ class _CompiledSteps:
         self._no_thrusters = (False, np.zeros(0), np.zeros(0), np.zeros(0), np.zeros((0, 6)),
                               sim.body_external)
         self._heading = (hull.slow, self.x_heading, hull_loads.HEADING_STEP)
-        self._lift = (lift_loads.params, self.last_payout, lift_loads._arguments)
+        self._lift = (lift_loads.params, self.last_payout, lift_loads.kernel_arguments)
         self._blocks = (sim.blocks.exact, *sim.blocks.arguments)
         self._checks = (d.qacc, d.qvel)
         self._extremes = (statistics_from, extremes.state, d.sensordata,
@@ -282,20 +282,20 @@ class _CompiledSteps:
         """Up to n steps (advance_kernel); returns (steps counted, why it stopped, time)."""
         sim, driver, lift_loads = self.sim, self.driver, self.sim.lift
         m, d = sim.model, sim.data
-        self.length[0], self.last_payout[0] = lift_loads.length, lift_loads._last_payout
+        self.length[0], self.last_payout[0] = lift_loads.length, lift_loads.last_payout
         self.travel[0] = driver.reference_travel
-        self.x_heading[0] = sim.loads._x_heading
+        self.x_heading[0] = sim.loads.excitation_heading
         plant = self.dp.thrusters  # its command is a new array at each control instant
         thrusters = (self._no_thrusters if plant is None else
                      (True, plant.force, plant.command, plant.decay(m.opt.timestep),
-                      plant._load, sim.body_external))
+                      plant.load, sim.body_external))
         winch = (sim.payout_speed, self.length, lift_loads.p.segments, driver.max_length,
-                 driver.min_length, self.travel, lift_loads._winch_arguments)
+                 driver.min_length, self.travel, lift_loads.winch_arguments)
         ran, why, after = _stepping.advance_kernel(
             n, d.time, m.opt.timestep, self.functions, m._address, d._address, self._heading,
-            thrusters, winch, sim._gain,
-            sim._step_arguments, self._lift, self._blocks, self._checks, self._extremes)
-        lift_loads.length, lift_loads._last_payout = float(self.length[0]), float(
+            thrusters, winch, sim.slow_gain,
+            sim.step_arguments, self._lift, self._blocks, self._checks, self._extremes)
+        lift_loads.length, lift_loads.last_payout = float(self.length[0]), float(
             self.last_payout[0])
         driver.reference_travel = float(self.travel[0])
         return int(ran), int(why), float(after)

@@ -51,7 +51,7 @@ class ThrusterPlant:
                 self.lever[at] = (t.x, -t.y, z)
                 at += 1
         self.arm = np.cross(self.lever, self.direction)  # moment per newton of each component
-        self._load = np.hstack([self.direction, self.arm])  # (n, 6): force, moment per newton
+        self.load = np.hstack([self.direction, self.arm])  # (n, 6): force, moment per newton
         self._decay = (None, None)
 
     def decay(self, dt: float) -> np.ndarray:
@@ -63,7 +63,7 @@ class ThrusterPlant:
     def step(self, dt: float, out: np.ndarray) -> None:
         """One physics step of dt s; the delivered load (force and moment about O, vessel
         frame, z up) into out (6,)."""
-        thruster_step_kernel(self.force, self.command, self.decay(dt), self._load, out)
+        thruster_step_kernel(self.force, self.command, self.decay(dt), self.load, out)
 
 
 def direct_body_load(tau_frd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

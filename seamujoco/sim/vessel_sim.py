@@ -71,11 +71,11 @@ class VesselSimulation:
         self.loads = HullLoads(vessel, env, dt)
         self.external = np.zeros(6)  # extra force and moment about O, world axes
         self.body_external = np.zeros(6)  # and in the vessel's axes (thrusters)
-        self._gain = dt / SLOW_STAGE_TIME_CONSTANT
+        self.slow_gain = dt / SLOW_STAGE_TIME_CONSTANT  # the seakeeping frame's filter, a step
         d, h, am = self.data, self.handles, self.added_mass
         self._qfrc = d.qfrc_applied[h.dof:h.dof + 6]  # the kernel writes the hull's forces here
         # views into MjData and the loads' arrays: the same objects every step
-        self._step_arguments = (
+        self.step_arguments = (
             d.xpos[h.body], d.xmat[h.body], d.qvel[h.dof:h.dof + 6], d.M, am.index, am.rows,
             am.cols, am.added_mass, self.loads.slow_stage, self.loads.slow,
             *self.loads.kernel_arguments(),
@@ -294,7 +294,7 @@ class VesselSimulation:
         self.blocks.save()
         self.loads.follow_heading()
         self.loads.build_up.follow(d.time)
-        vessel_step_kernel(d.time, self._gain, *self._step_arguments)
+        vessel_step_kernel(d.time, self.slow_gain, *self.step_arguments)
         if self.lift is not None:
             self.lift.apply(d.time, self.payout_speed)
         self.blocks.refactor(m, d)
@@ -312,7 +312,7 @@ class VesselSimulation:
         self.loads.build_up.follow(d.time)
         stateful = (self.loads.slow_stage, self.loads.slow, self.loads.radiation_state)
         kept = [a.copy() for a in stateful]
-        vessel_step_kernel(d.time, 0.0, *self._step_arguments)
+        vessel_step_kernel(d.time, 0.0, *self.step_arguments)
         for target, value in zip(stateful, kept, strict=True):
             target[:] = value
         if self.lift is not None:

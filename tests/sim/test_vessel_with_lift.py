@@ -95,7 +95,7 @@ def test_the_factor_after_the_added_mass_is_mj_factorMs():
         mujoco.mj_step1(m, d)
         sim.blocks.save()
         sim.loads.follow_heading()
-        vessel_step_kernel(d.time, sim._gain, *sim._step_arguments)
+        vessel_step_kernel(d.time, sim.slow_gain, *sim.step_arguments)
         sim.lift.apply(d.time, 0.0)
         whole = copy.copy(d)
         mujoco.mj_factorM(m, whole)
