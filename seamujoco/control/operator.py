@@ -14,6 +14,7 @@ import numpy as np
 
 from seamujoco.control.heave import HeaveCompensator, MotionReferenceUnit
 from seamujoco.conventions import rng_for
+from seamujoco.hydro._lift_kernel import winch_stops
 from seamujoco.model import lift
 from seamujoco.scenario.schema import Scenario, parse_condition
 
@@ -136,10 +137,9 @@ class LiftOperator:
             speed = self.compensator.update(float(d.site_xpos[tip, 2]),
                                             float(self._tip_velocity[5]), sim.lift.length,
                                             speed)
-        if speed != 0.0:
-            length = sim.lift.length + speed * dt
-            if (speed > 0 and length > self.max_length) or (speed < 0 and length < self.min_length):
-                speed = self.speed_command = 0.0
+        if speed != 0.0 and winch_stops(sim.lift.length, speed, dt, self.max_length,
+                                        self.min_length):
+            speed = self.speed_command = 0.0
         sim.payout_speed = speed
         # how far the operator means to have moved the hook: the schedule's speed, before
         # the compensation; the hook's heave is its motion about that

@@ -392,6 +392,25 @@ def wire_payout_kernel(axial, payout_speed, g, slide_qpos, slide_dof, top_links,
     top_weight[0] = top
 
 
+@cached_njit(refcounts=False, inline="always")
+def winch_stops(length, speed, dt, longest, shortest):
+    """Whether the winch must stop before a step of dt (s) at ``speed`` (m/s, > 0 paying
+    out): the wire's unstretched ``length`` (m) would pass ``longest`` or ``shortest``. The
+    one rule: the crane operator (Python) and the compiled steps both ask it."""
+    paid = length + speed * dt
+    return (speed > 0.0 and paid > longest) or (speed < 0.0 and paid < shortest)
+
+
+@cached_njit(refcounts=False, inline="always")
+def wire_tension_kernel(sensordata, wire_sensor, qfrc_applied, top_dof, top_weight):
+    """The wire's tension at the crane tip after a step (N): the top segment's limit force
+    (sensordata[wire_sensor]) less the winch's share of its damper (qfrc_applied[top_dof],
+    ``wire_payout_kernel``), plus the weight less buoyancy of the links above its slide
+    (top_weight, quasi-static: they stay at the tip's distance). The one definition: Python
+    (seamujoco.model.lift.wire_tension) and the compiled steps both call it."""
+    return sensordata[wire_sensor] - qfrc_applied[top_dof] + top_weight
+
+
 @cached_njit(refcounts=False)
 def set_wire_length_kernel(length, segments, mass_per_length, radius, wire, hook, slide_qpos,
                            body_pos, body_mass, body_ipos, body_inertia, qpos):

@@ -48,7 +48,11 @@ import mujoco
 import numpy as np
 
 from seamujoco.hydro import wire
-from seamujoco.hydro._lift_kernel import set_wire_length_kernel, wire_payout_kernel
+from seamujoco.hydro._lift_kernel import (
+    set_wire_length_kernel,
+    wire_payout_kernel,
+    wire_tension_kernel,
+)
 from seamujoco.hydro.wire import STEEL_DENSITY
 
 SLINGS = 4
@@ -549,10 +553,10 @@ def step(model, data, handles, p, payout_speed: float = 0.0) -> None:
 
 
 def wire_tension(data: mujoco.MjData, handles: LiftHandles) -> float:
-    """Tension (N) at the crane tip after a step: the top segment's and the weight, less
-    buoyancy, of the links above its slide (quasi-static: they stay at the tip's distance)."""
-    return float(data.sensordata[handles.segment_sensors[0]]
-                 - data.qfrc_applied[handles.slide_dofs[0]] + handles.top_weight[0])
+    """Tension (N) at the crane tip after a step (``wire_tension_kernel``)."""
+    return float(wire_tension_kernel(data.sensordata, handles.segment_sensors[0],
+                                     data.qfrc_applied, handles.slide_dofs[0],
+                                     handles.top_weight[0]))
 
 
 def segment_tensions(data: mujoco.MjData, handles: LiftHandles) -> np.ndarray:

@@ -33,7 +33,12 @@ from numba.extending import intrinsic
 
 from seamujoco._compiled import cached_njit, wrap_pi
 from seamujoco.hydro._hull_kernel import vessel_step_kernel
-from seamujoco.hydro._lift_kernel import lift_loads_kernel, winch_kernel
+from seamujoco.hydro._lift_kernel import (
+    lift_loads_kernel,
+    winch_kernel,
+    winch_stops,
+    wire_tension_kernel,
+)
 from seamujoco.sim.added_mass import refactor_blocks, save_blocks
 from seamujoco.sim.thrusters import thruster_step_kernel
 
@@ -94,13 +99,6 @@ def extremes_kernel(state, tension, s0, s1, s2, s3, slam, leave, fraction, dt, t
         state[EXIT] = leave
     if 0.0 < fraction < 1.0:
         state[SPLASH_TIME] += dt
-
-
-@cached_njit(refcounts=False, inline="always")
-def _wire_tension(sensordata, wire_sensor, qfrc_applied, top_dof, top_weight):
-    """seamujoco.model.lift.wire_tension in compiled code: the top segment's limit force less
-    the winch's share of its damper, plus the top links' weight (N)."""
-    return sensordata[wire_sensor] - qfrc_applied[top_dof] + top_weight
 
 
 @cached_njit(refcounts=False)
@@ -217,7 +215,7 @@ def record_kernel(kinematics, model, data, row, qpos, qvel, qacc, sensordata, qf
     row[8] = wrap_pi(-yaw) * _DEGREES
     # the crane
     tip, hook = at[TIP_SITE], at[HOOK_BODY]
-    tension = _wire_tension(sensordata, at[WIRE_SENSOR], qfrc_applied, at[TOP_DOF],
+    tension = wire_tension_kernel(sensordata, at[WIRE_SENSOR], qfrc_applied, at[TOP_DOF],
                             values[TOP_WEIGHT])
     row[9], row[10] = qpos[at[SLEW_QPOS]] * _DEGREES, qpos[at[LUFF_QPOS]] * _DEGREES
     row[11], row[12], row[13] = site_xpos[tip, 0], site_xpos[tip, 1], site_xpos[tip, 2]
@@ -293,10 +291,8 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
     for i in range(n):
         if not abs(slow[2] - x_heading[0]) < heading_step:
             return i, HEADING, t
-        if speed != 0.0:
-            paid = length[0] + speed * dt
-            if (speed > 0.0 and paid > longest) or (speed < 0.0 and paid < shortest):
-                return i, WINCH_LIMIT, t
+        if speed != 0.0 and winch_stops(length[0], speed, dt, longest, shortest):
+            return i, WINCH_LIMIT, t
         if i > 0:  # the first step's travel the operator (LiftOperator.update) has counted
             travel[0] += speed * dt
         if on:
@@ -331,7 +327,7 @@ def advance_kernel(n, t, dt, functions, model, data, heading, thrusters, winch, 
         if still:
             return i, AT_REST, t
         if t >= statistics_from:
-            tension = _wire_tension(sensors, wire_sensor, qfrc_applied, top_dof, top_weight[0])
+            tension = wire_tension_kernel(sensors, wire_sensor, qfrc_applied, top_dof, top_weight[0])
             extremes_kernel(state, tension, sensors[sling_sensors[0]],
                             sensors[sling_sensors[1]], sensors[sling_sensors[2]],
                             sensors[sling_sensors[3]], out.slamming_N, out.exit_N,
