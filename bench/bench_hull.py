@@ -20,7 +20,7 @@ from _timing import best_us
 
 from seamujoco import Environment, load_scenario
 from seamujoco.hydro.vessel import vessel_data
-from seamujoco.sim.vessel_sim import VesselSimulation
+from seamujoco.sim.plant import Plant
 
 SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "quick.toml"
 
@@ -29,7 +29,7 @@ def main() -> None:
     scenario = load_scenario(SCENARIO)
     env = Environment.realise(scenario)
     vessel = vessel_data(scenario.vessel, water_depth=scenario.sea.water_depth_m)
-    sim = VesselSimulation(vessel, env, 0.01)
+    sim = Plant(vessel, env, 0.01)
     sim.run(5.0)  # compile and settle
     loads = sim.loads
     pos, rot = sim.position(), sim.rotation()

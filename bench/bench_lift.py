@@ -22,7 +22,7 @@ from _timing import best_us, step_from_state_us
 from seamujoco import Environment, load_scenario
 from seamujoco.hydro.vessel import vessel_data
 from seamujoco.model.lift import LiftParameters
-from seamujoco.sim.vessel_sim import VesselSimulation
+from seamujoco.sim.plant import Plant
 
 SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "quick.toml"
 
@@ -33,7 +33,7 @@ def main() -> None:
     vessel = vessel_data(scenario.vessel, water_depth=scenario.sea.water_depth_m)
     # crane slewed over the side, wire long enough to put the payload half in the water
     params = LiftParameters(segments=20, slew=-1.5708, wire_length=6.8)
-    sim = VesselSimulation(vessel, env, 0.003, lift_params=params)
+    sim = Plant(vessel, env, 0.003, lift_params=params)
     sim.run(3.0)  # compile and settle
     m, d = sim.model, sim.data
     lift = sim.lift

@@ -98,7 +98,7 @@ class Scene:
 
         from seamujoco.environment import Environment
         from seamujoco.scenario.load import scenario_from_dict
-        from seamujoco.sim.from_scenario import plant
+        from seamujoco.sim.from_scenario import build_plant
 
         self.mujoco = mujoco
         run_dir = Path(run_dir)
@@ -166,7 +166,7 @@ class Scene:
                                     meshname="sea_below", contype=0, conaffinity=0, mass=0.0,
                                     rgba=[0.2, 0.45, 0.6, 0.3])
 
-        sim = plant(sc, self.env, decorate=decorate)
+        sim = build_plant(sc, self.env, decorate=decorate)
         self.model, self.data, self.lift = sim.model, sim.data, sim.lift
         if self.qpos.shape[1] != self.model.nq:
             raise InputError(f"render: {run_dir}: replay.npz holds poses of {self.qpos.shape[1]} "

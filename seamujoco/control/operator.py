@@ -19,7 +19,7 @@ from seamujoco.model import lift
 from seamujoco.scenario.schema import Scenario, parse_condition
 
 if TYPE_CHECKING:  # the plant it drives; the operator needs nothing of its module
-    from seamujoco.sim.vessel_sim import VesselSimulation
+    from seamujoco.sim.plant import Plant
 
 _COMPARE = {">=": operator.ge, "<=": operator.le, ">": operator.gt, "<": operator.lt}
 
@@ -29,7 +29,7 @@ class LiftOperator:
     its condition first holds; the winch speed follows the command at the winch's
     acceleration, the servo targets move towards the commanded angles at the crane's rates."""
 
-    def __init__(self, sc: Scenario, sim: VesselSimulation) -> None:
+    def __init__(self, sc: Scenario, sim: Plant) -> None:
         self.sc, self.sim = sc, sim
         # (event, (variable, comparison, value) or None for a timed one), parsed once
         self.pending = [(e, None if e.when is None else parse_condition(e.when))

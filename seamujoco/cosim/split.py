@@ -1,7 +1,7 @@
 """The monolithic model split at the crane base, as in the paper's Fig. 3: the vessel alone
 (its hull carrying the mass that is not in the lift, exactly as in ``seamujoco run``) and
 the lifting equipment on a vessel body that follows a received motion. Both are built by
-the same builders as ``seamujoco run`` (VesselSimulation, the lift model, LiftOperator).
+the same builders as ``seamujoco run`` (Plant, the lift model, LiftOperator).
 """
 
 from __future__ import annotations
@@ -12,21 +12,21 @@ import numpy as np
 from seamujoco.control.operator import LiftOperator
 from seamujoco.model import lift
 from seamujoco.sim.dp_loop import DPSimulation
-from seamujoco.sim.from_scenario import dp_for, plant, vessel_for
+from seamujoco.sim.from_scenario import build_plant, dp_for, vessel_for
 from seamujoco.sim.lift_sim import winch
-from seamujoco.sim.vessel_sim import VesselSimulation
+from seamujoco.sim.plant import Plant
 
 # the lift model's vessel body tracks the received motion at this natural frequency (rad/s),
 # critically damped, on top of the feed-forward of the received acceleration
 _TRACKING = 30.0
 
 
-def vessel_alone(sc, env) -> tuple[VesselSimulation, DPSimulation]:
+def vessel_alone(sc, env) -> tuple[Plant, DPSimulation]:
     """The hull without the lift, with the mass and centre of gravity the hull body has in
     the monolithic model (the lift's weight and inertia arrive as the crane-base load), and
     its DP."""
-    whole = plant(sc, env)
-    hull = VesselSimulation(vessel_for(sc, env), env, sc.solver.timestep_s, sc.solver.integrator)
+    whole = build_plant(sc, env)
+    hull = Plant(vessel_for(sc, env), env, sc.solver.timestep_s, sc.solver.integrator)
     b, wb = hull.handles.body, whole.handles.body
     hull.model.body_mass[b] = whole.model.body_mass[wb]
     hull.model.body_ipos[b] = whole.model.body_ipos[wb]
@@ -47,7 +47,7 @@ class DrivenLift:
     times heavier instead left the mass matrix so ill-conditioned that the wire bounced.)"""
 
     def __init__(self, sc, env) -> None:
-        self.sim = sim = plant(sc, env)
+        self.sim = sim = build_plant(sc, env)
         self.loads = sim.lift
         self.operator = LiftOperator(sc, sim)
         m, h = sim.model, sim.handles

@@ -81,8 +81,8 @@ def set_options(option, timestep: float, gravity: float,
     option.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
 
 
-def vessel_spec(vessel, timestep: float, gravity: float = 9.81,
-                integrator: str = "implicitfast") -> mujoco.MjSpec:
+def vessel_mjspec(vessel, timestep: float, gravity: float = 9.81,
+                  integrator: str = "implicitfast") -> mujoco.MjSpec:
     """A world with the vessel alone (the lifting system joins it in the full model)."""
     spec = mujoco.MjSpec()
     spec.compiler.degree = False

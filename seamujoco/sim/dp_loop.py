@@ -23,8 +23,8 @@ from seamujoco.control.dp import (
 )
 from seamujoco.conventions import rng_for
 from seamujoco.hydro.rao import low_frequency_model
+from seamujoco.sim.plant import Plant
 from seamujoco.sim.thrusters import ThrusterPlant, direct_body_load
-from seamujoco.sim.vessel_sim import VesselSimulation
 
 
 def thruster_layout(vessel) -> list[Thruster]:
@@ -34,10 +34,10 @@ def thruster_layout(vessel) -> list[Thruster]:
 
 
 class DPSimulation:
-    """Parameters: sim (VesselSimulation), dp (DPSpec), peak_period (s) for the wave filter,
+    """Parameters: sim (Plant), dp (DPSpec), peak_period (s) for the wave filter,
     seed for the sensor noise."""
 
-    def __init__(self, sim: VesselSimulation, dp, peak_period: float = 10.0, seed: int = 0) -> None:
+    def __init__(self, sim: Plant, dp, peak_period: float = 10.0, seed: int = 0) -> None:
         self.sim = sim
         self.spec = dp
         vessel = sim.vessel

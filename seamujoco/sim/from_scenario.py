@@ -14,7 +14,7 @@ from seamujoco.model import lift
 from seamujoco.scenario import Scenario
 from seamujoco.sim.dp_loop import DPSimulation
 from seamujoco.sim.lift_sim import PayloadCoefficients
-from seamujoco.sim.vessel_sim import VesselSimulation
+from seamujoco.sim.plant import Plant
 
 
 def vessel_for(sc: Scenario, env: Environment) -> VesselData:
@@ -60,17 +60,17 @@ def payload_coefficients(sc: Scenario) -> PayloadCoefficients:
                                hook_added_mass=c.hook_added_mass)
 
 
-def plant(sc: Scenario, env: Environment, dt: float | None = None,
-          vessel: VesselData | None = None, **options) -> VesselSimulation:
+def build_plant(sc: Scenario, env: Environment, dt: float | None = None,
+          vessel: VesselData | None = None, **options) -> Plant:
     """The vessel with its lift for ``sc`` in ``env``, at the time step ``dt`` (default the
-    scenario's); ``vessel``: its data where already made; ``options``: VesselSimulation's."""
-    return VesselSimulation(vessel or vessel_for(sc, env), env,
+    scenario's); ``vessel``: its data where already made; ``options``: Plant's."""
+    return Plant(vessel or vessel_for(sc, env), env,
                             sc.solver.timestep_s if dt is None else dt, sc.solver.integrator,
                             lift_params=lift_parameters(sc),
                             lift_coefficients=payload_coefficients(sc), **options)
 
 
-def dp_for(sc: Scenario, sim: VesselSimulation) -> DPSimulation:
+def dp_for(sc: Scenario, sim: Plant) -> DPSimulation:
     """The DP of ``sc`` on ``sim``'s vessel, its wave filter tuned to the sea's peak period."""
     peak_period = sc.sea.tp_s or sc.sea.wave_period_s or 10.0
     return DPSimulation(sim, sc.dp, peak_period=peak_period, seed=sc.seed)

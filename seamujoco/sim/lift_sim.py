@@ -1,5 +1,5 @@
 """The lifting system on a fixed crane base, with the payload and wire loads from the shared
-Environment (on the vessel: seamujoco.sim.vessel_sim).
+Environment (on the vessel: seamujoco.sim.plant).
 
 Per step: mj_step1 -> payload loads (buoyancy against the local surface plane, drag, wave
 inertia, slamming; added mass into the mass matrix) and wire loads (buoyancy of the submerged

@@ -1,7 +1,7 @@
 """A scenario run end to end: scenario -> Environment -> model -> step loop -> recorder ->
 outputs (seamujoco.outputs).
 
-The plant is the vessel with the lift in MuJoCo (seamujoco.sim.vessel_sim), built from the
+The plant is the vessel with the lift in MuJoCo (seamujoco.sim.plant), built from the
 scenario by seamujoco.sim.from_scenario; the DP (seamujoco.sim.dp_loop) and the crane operator
 (seamujoco.control.operator) are the controllers.
 """
@@ -29,9 +29,9 @@ from seamujoco.model import lift
 from seamujoco.scenario.schema import Scenario, to_input_dict
 from seamujoco.sim import _stepping
 from seamujoco.sim.dp_loop import DPSimulation
-from seamujoco.sim.from_scenario import dp_for, plant, vessel_for
+from seamujoco.sim.from_scenario import build_plant, dp_for, vessel_for
+from seamujoco.sim.plant import Plant
 from seamujoco.sim.stability import check_time_step, unstable_remedy
-from seamujoco.sim.vessel_sim import VesselSimulation
 
 
 def scenario_digest(sc: Scenario) -> str:
@@ -235,7 +235,7 @@ class _CompiledSteps:
 
     CLEARANCE = 1.0  # m between the payload and a geom it collides with (0.1 s at 10 m/s)
 
-    def __init__(self, sim: VesselSimulation, dp: DPSimulation, driver: LiftOperator,
+    def __init__(self, sim: Plant, dp: DPSimulation, driver: LiftOperator,
                  extremes: _Extremes, statistics_from: float, box: int) -> None:
         self.sim, self.dp, self.driver = sim, dp, driver
         m, d, lift_loads, hull = sim.model, sim.data, sim.lift, sim.loads
@@ -285,10 +285,11 @@ class _CompiledSteps:
         self.length[0], self.last_payout[0] = lift_loads.length, lift_loads.last_payout
         self.travel[0] = driver.reference_travel
         self.x_heading[0] = sim.loads.excitation_heading
-        plant = self.dp.thrusters  # its command is a new array at each control instant
-        thrusters = (self._no_thrusters if plant is None else
-                     (True, plant.force, plant.command, plant.decay(m.opt.timestep),
-                      plant.load, sim.body_external))
+        thruster_plant = self.dp.thrusters  # its command is a new array at each control instant
+        thrusters = (self._no_thrusters if thruster_plant is None else
+                     (True, thruster_plant.force, thruster_plant.command,
+                      thruster_plant.decay(m.opt.timestep), thruster_plant.load,
+                      sim.body_external))
         winch = (sim.payout_speed, self.length, lift_loads.p.segments, driver.max_length,
                  driver.min_length, self.travel, lift_loads.winch_arguments)
         ran, why, after = _stepping.advance_kernel(
@@ -308,7 +309,7 @@ class _StepLoop:
     the record where one is due, and the checks that end a run as unstable. ``status``,
     ``failure`` and ``done`` (the steps completed with a finite state) say how it ended."""
 
-    def __init__(self, sim: VesselSimulation, dp: DPSimulation, driver: LiftOperator,
+    def __init__(self, sim: Plant, dp: DPSimulation, driver: LiftOperator,
                  recorder, extremes: _Extremes, log: _WarningLog, bar,
                  statistics_from: float, record_every: int, compiled: bool) -> None:
         self.sim, self.dp, self.driver = sim, dp, driver
@@ -443,7 +444,7 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
     env = Environment.realise(sc)
     vessel = vessel_for(sc, env)
     dt = sc.solver.timestep_s
-    sim = plant(sc, env, vessel=vessel)
+    sim = build_plant(sc, env, vessel=vessel)
     if sc.starts_on_steady_state():
         sim.start_on_steady_state()
     dp = dp_for(sc, sim)
@@ -452,7 +453,7 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
     sim.forward()  # the loads at the start: for the stability check and the first row
 
     def build(step: float):
-        trial = plant(sc, env, step, vessel)
+        trial = build_plant(sc, env, step, vessel)
         trial.forward()
         return trial.model, trial.data
 

@@ -13,7 +13,7 @@ from seamujoco.hydro.rao import low_frequency_model
 from seamujoco.hydro.vessel import vessel_data
 from seamujoco.scenario import Scenario
 from seamujoco.sim.dp_loop import DPSimulation
-from seamujoco.sim.vessel_sim import VesselSimulation
+from seamujoco.sim.plant import Plant
 
 CURRENT = {"speed_m_s": 0.5, "direction_deg": 30.0}
 WIND = {"speed_m_s": 5.0, "direction_deg": 60.0}
@@ -26,7 +26,7 @@ def barge():
 
 
 def run(barge, env_spec, dp_spec, duration, peak_period=10.0):
-    sim = VesselSimulation(barge, Environment.realise(env_spec), 0.01)
+    sim = Plant(barge, Environment.realise(env_spec), 0.01)
     dp = DPSimulation(sim, Scenario(dp=dp_spec).dp, peak_period=peak_period)
     dp.run(duration)
     return dp
@@ -144,7 +144,7 @@ def test_step_response_follows_the_pole_placement(barge, dof, size):
     set_point = {"north_m": size if dof == 0 else 0.0, "east_m": size if dof == 1 else 0.0,
                  "heading_deg": math.degrees(size) if dof == 2 else 0.0}
     spec = {"mode": "measured", "set_point": set_point, "damping_ratio": 0.7}
-    sim = VesselSimulation(barge, Environment.realise({}), 0.01)
+    sim = Plant(barge, Environment.realise({}), 0.01)
     dp = DPSimulation(sim, Scenario(dp=spec).dp)
     dp.controller.use_reference_model = False
     dp.run(600.0)
@@ -169,7 +169,7 @@ def test_the_wave_filter_keeps_the_heading_against_a_turning_moment(barge):
     A PD loop holds against any k < k_p; with the wave filter between them the heading is
     back on the set-point within 0.05 degrees after 600 s. (With the wave filter's former
     380 s error mode, k = 0.11 k_p turned the barge round.)"""
-    sim = VesselSimulation(barge, Environment.realise({}), 0.01)
+    sim = Plant(barge, Environment.realise({}), 0.01)
     dp = DPSimulation(sim, Scenario(dp={"set_point": {"heading_deg": 2.0}}).dp, peak_period=7.0)
     k = 0.3 * dp.controller.kp[2, 2]
     target = math.radians(2.0)
@@ -190,7 +190,7 @@ def test_dp_in_head_seas_holds_its_heading_with_the_wave_drift(barge):
     alone is 1.5 degrees."""
     env = {"sea": {"hs_m": 2.5, "tp_s": 7.0, "direction_deg": 170.0, "components": 40,
                    "discretisation": "random_in_bin"}, "seed": 3}
-    sim = VesselSimulation(barge, Environment.realise(env), 0.01)
+    sim = Plant(barge, Environment.realise(env), 0.01)
     sim.start_on_steady_state()
     dp = DPSimulation(sim, Scenario().dp, peak_period=7.0)
     dp.run(1800.0)

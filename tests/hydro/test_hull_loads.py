@@ -14,8 +14,8 @@ from seamujoco.scenario import Scenario
 RHO, RHO_AIR = 1025.0, 1.225
 
 
-def loads_for(env_spec, vessel_spec=None):
-    scenario = Scenario(**({"vessel": vessel_spec} if vessel_spec else {}))
+def loads_for(env_spec, vessel_mjspec=None):
+    scenario = Scenario(**({"vessel": vessel_mjspec} if vessel_mjspec else {}))
     vd = vessel_data(scenario.vessel)
     env = Environment.realise(env_spec)
     return vd, env, HullLoads(vd, env, 0.01)

@@ -17,7 +17,7 @@ from seamujoco.hydro.vessel import vessel_data
 from seamujoco.scenario import Scenario
 from seamujoco.scenario.schema import VesselSpec
 from seamujoco.sim.dp_loop import DPSimulation
-from seamujoco.sim.vessel_sim import VesselSimulation
+from seamujoco.sim.plant import Plant
 
 RHO, G = 1025.0, 9.81
 LENGTH, BEAM, DRAFT = 10.0, 4.0, 2.0
@@ -197,7 +197,7 @@ def test_dp_in_irregular_waves_carries_a_bias_equal_to_the_mean_drift():
                                        "components": 100, "discretisation": "random_in_bin"},
                                "seed": 3})
     barge = vessel_data(Scenario().vessel)
-    sim = VesselSimulation(barge, env, 0.01)
+    sim = Plant(barge, env, 0.01)
     sim.start_on_steady_state()
     dp = DPSimulation(sim, Scenario().dp, peak_period=7.0)
     start = dp.steady_load_ned()  # no current or wind: the steady load is the mean drift

@@ -18,7 +18,7 @@ import pytest
 import seamujoco
 from seamujoco.outputs import read_csv
 from seamujoco.scenario import Scenario
-from seamujoco.sim import vessel_sim
+from seamujoco.sim import plant
 from seamujoco.sim.runner import scenario_digest
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -42,14 +42,14 @@ def test_a_non_finite_load_ends_the_run_as_unstable(tmp_path, monkeypatch, when_
     at ``when_s``) reaches MuJoCo's state; the run must stop as unstable at that time with
     MuJoCo's warning, keep only finite rows, and leave no MUJOCO_LOG.TXT in the working
     folder."""
-    original = vessel_sim.VesselSimulation.step
+    original = plant.Plant.step
 
     def step_with_nan(self):
         if self.data.time >= when_s - 1e-9:
             self.body_external[0] = math.nan
         original(self)
 
-    monkeypatch.setattr(vessel_sim.VesselSimulation, "step", step_with_nan)
+    monkeypatch.setattr(plant.Plant, "step", step_with_nan)
     monkeypatch.chdir(tmp_path)
     out = tmp_path / "out"
     result = seamujoco.run(_scenario(tmp_path, "duration_s = 3.0\n"), out, plots=False)

@@ -14,7 +14,7 @@ from seamujoco.hydro import rao
 from seamujoco.hydro.vessel import vessel_data
 from seamujoco.scenario import Scenario
 from seamujoco.sim.added_mass import AddedMassInjector
-from seamujoco.sim.vessel_sim import VesselSimulation
+from seamujoco.sim.plant import Plant
 
 CALM = {"sea": {"spectrum": "none"}}
 
@@ -58,14 +58,14 @@ def test_added_mass_joins_the_mass_matrix_exactly(integrator):
 
 
 def test_calm_water_equilibrium_holds(barge):
-    sim = VesselSimulation(barge, Environment.realise(CALM), 0.01)
+    sim = Plant(barge, Environment.realise(CALM), 0.01)
     sim.run(20.0)
     assert np.abs(sim.motions()).max() < 1e-6
     assert np.abs(sim.data.qvel).max() < 1e-6
 
 
 def _decay(barge, dof, offset, duration=20.0):
-    sim = VesselSimulation(barge, Environment.realise(CALM), 0.01)
+    sim = Plant(barge, Environment.realise(CALM), 0.01)
     sim.set_displacement(**{2: {"dz": offset}, 3: {"roll": offset}, 4: {"pitch": offset}}[dof])
     rec = []
     sim.run(duration, lambda s: rec.append(s.motions()[dof]))
@@ -135,7 +135,7 @@ def test_quadratic_roll_damping_decays_as_its_equivalent_linear_damping():
     omega = 2 * math.pi / period
     b_eq = 8.0 / (3.0 * math.pi) * omega * amplitude[0] * b2
     # the linear damping per unit damping ratio, as the hull model computes it
-    unit = VesselSimulation(vessel_data(spec.model_copy(update={"roll_damping_ratio": 0.01})),
+    unit = Plant(vessel_data(spec.model_copy(update={"roll_damping_ratio": 0.01})),
                             Environment.realise(CALM), 0.01).loads.roll_damping_linear / 0.01
     linear = vessel_data(spec.model_copy(update={"roll_damping_ratio": b_eq / unit}))
     _, delta_linear, _ = _roll_decrements(linear, math.radians(6.0))
@@ -174,7 +174,7 @@ def regular_wave_runs():
             env = Environment.realise({"sea": {"spectrum": "regular", "wave_height_m": 2 * a,
                                                "wave_period_s": period,
                                                "direction_deg": heading}})
-            sim = VesselSimulation(barge, env, 0.01)
+            sim = Plant(barge, env, 0.01)
             h = rao.transfer_matrix(barge, np.array([w]), sim.loads.roll_damping_linear, spring)[0]
             x = barge.database.excitation_coefficients(np.array([w]),
                                                        np.array([math.radians(heading)]))[0]
@@ -252,7 +252,7 @@ def test_a_build_up_ramp_starts_the_vessel_at_rest_without_a_transient(barge):
     offsets = {}
     for ramp in (0.0, 60.0):
         env = Environment.realise({"sea": {**sea, "build_up_s": ramp}, "seed": 7})
-        offsets[ramp] = _moored_offset(VesselSimulation(linear, env, 0.01), spring, ramp)
+        offsets[ramp] = _moored_offset(Plant(linear, env, 0.01), spring, ramp)
     ramped, sudden = offsets[60.0], offsets[0.0]
     assert abs(ramped[0]) < 0.02 and abs(ramped[1]) < 0.02
     assert abs(math.degrees(ramped[5])) < 0.1
@@ -262,7 +262,7 @@ def test_a_build_up_ramp_starts_the_vessel_at_rest_without_a_transient(barge):
 def test_named_points_move_rigidly_with_the_hull():
     spec = Scenario(vessel={"named_points": {"crane_base": [5.5, -4.5, 1.15]}}).vessel
     vd = vessel_data(spec)
-    sim = VesselSimulation(vd, Environment.realise(CALM), 0.01)
+    sim = Plant(vd, Environment.realise(CALM), 0.01)
     sim.set_displacement(roll=math.radians(2.0))
     sim.run(1.0)
     out = sim.point_motions()
@@ -282,7 +282,7 @@ def test_named_points_move_rigidly_with_the_hull():
 
 def test_a_run_starts_on_the_steady_state_without_a_transient(barge):
     """quick.toml's sea without current or wind, no DP, the soft mooring: started on the
-    linear steady state (VesselSimulation.start_on_steady_state), the mean surge and sway over
+    linear steady state (Plant.start_on_steady_state), the mean surge and sway over
     the first 60 s are within 2 cm, the mean yaw within 0.1 deg, of their long-run means
     (60-600 s); started at rest they are off by metres and degrees (issue 14)."""
     sea = {"spectrum": "jonswap", "hs_m": 1.0, "tp_s": 7.0, "direction_deg": 0.0,
@@ -291,7 +291,7 @@ def test_a_run_starts_on_the_steady_state_without_a_transient(barge):
     spring = _soft_mooring(barge)
     offsets = {}
     for start in ("rest", "steady"):
-        sim = VesselSimulation(barge, env, 0.01)
+        sim = Plant(barge, env, 0.01)
         if start == "steady":
             sim.start_on_steady_state(spring)
         offsets[start] = _moored_offset(sim, spring, 0.0)

@@ -11,7 +11,7 @@ from seamujoco import Environment
 from seamujoco.hydro.vessel import vessel_data
 from seamujoco.model import lift
 from seamujoco.scenario import Scenario
-from seamujoco.sim.vessel_sim import VesselSimulation
+from seamujoco.sim.plant import Plant
 
 RHO, G = 1025.0, 9.81
 
@@ -25,7 +25,7 @@ def test_submerged_payload_relieves_the_hull_as_the_hydrostatics_predict():
     tension), each motion to 1 %."""
     vessel = vessel_data(Scenario().vessel)
     params = lift.LiftParameters()
-    sim = VesselSimulation(vessel, Environment.realise({}), 0.005, lift_params=params)
+    sim = Plant(vessel, Environment.realise({}), 0.005, lift_params=params)
     m, d, h = sim.model, sim.data, sim.lift.h
     pendulum = [*h.wire_ids, h.hook, h.payload]
     hanging_moment = float(np.sum(m.body_mass[pendulum] * d.xipos[pendulum, 2])) * G
@@ -56,7 +56,7 @@ def test_payload_set_down_on_the_deck_rests_on_it():
 
     vessel = vessel_data(Scenario().vessel)
     params = lift.LiftParameters(wire_length=4.5)
-    sim = VesselSimulation(vessel, Environment.realise({}), 0.005, lift_params=params)
+    sim = Plant(vessel, Environment.realise({}), 0.005, lift_params=params)
     sim.payout_speed = 0.2
     sim.run(7.0)
     sim.payout_speed = 0.0
@@ -85,7 +85,7 @@ def test_the_factor_after_the_added_mass_is_mj_factorMs():
     from seamujoco.hydro._hull_kernel import vessel_step_kernel
 
     env = Environment.realise({"sea": {"hs_m": 2.0, "tp_s": 8.0, "components": 24}, "seed": 3})
-    sim = VesselSimulation(vessel_data(Scenario().vessel), env, 0.005,
+    sim = Plant(vessel_data(Scenario().vessel), env, 0.005,
                            lift_params=lift.LiftParameters())
     assert sim.blocks.exact and list(sim.blocks.dofs) == [sim.handles.dof,
                                                            sim.lift.h.payload_dof]

@@ -1,5 +1,6 @@
-"""Stepping the vessel in MuJoCo with the hull loads: mj_step1 -> added mass and loads ->
-mj_step2, no Python callbacks."""
+"""The plant: the vessel in MuJoCo with its hull loads, alone or carrying the lifting
+system, and its step: mj_step1 -> added mass and loads -> mj_step2, no Python callbacks.
+The controllers (DP, crane operator) act on it from outside (seamujoco.control)."""
 
 from __future__ import annotations
 
@@ -15,12 +16,12 @@ from seamujoco.hydro import rao
 from seamujoco.hydro._hull_kernel import vessel_step_kernel
 from seamujoco.hydro.hull_loads import SLOW_STAGE_TIME_CONSTANT, HullLoads
 from seamujoco.model import lift
-from seamujoco.model.vessel import VesselHandles, vessel_spec
+from seamujoco.model.vessel import VesselHandles, vessel_mjspec
 from seamujoco.sim.added_mass import AddedMassInjector, RootBlocks
 from seamujoco.sim.lift_sim import LiftLoads, winch
 
 
-class VesselSimulation:
+class Plant:
     """The vessel on the shared sea, alone or carrying the lifting system.
 
     Parameters
@@ -39,7 +40,7 @@ class VesselSimulation:
                  lift_coefficients=None, decorate=None) -> None:
         self.vessel = vessel
         self.env = env
-        spec = vessel_spec(vessel, dt, env.constants.g, integrator)
+        spec = vessel_mjspec(vessel, dt, env.constants.g, integrator)
         if lift_params is not None:
             lift.add_lift(spec, spec.body("vessel"), lift_params)
             lift.add_seabed(spec, env.water_depth)
