@@ -287,21 +287,23 @@ def replacing(path: Path, suffix: str = ".tmp"):
     well and removed when it does not (a full disk leaves neither half a file nor litter)."""
     tmp = path.with_name(path.name + suffix)
     try:
-        with naming_failures(path):
+        with naming_failures(path, tmp):
             yield tmp
             os.replace(tmp, path)
     finally:
-        tmp.unlink(missing_ok=True)
+        if os.path.lexists(tmp):  # (a read-only folder refuses even to unlink what is not)
+            tmp.unlink()
 
 
 @contextmanager
-def naming_failures(where):
-    """A failed write says which file it was (Python's write() names none): an OSError
-    without a file name raised in the block gets ``where``."""
+def naming_failures(where, *stand_ins):
+    """A failed write says which file it was, as the user knows it: an OSError raised in
+    the block that names no file (Python's write() names none) or one of ``stand_ins`` (a
+    temporary name) names ``where``."""
     try:
         yield
     except OSError as exc:
-        if exc.filename is None:
+        if exc.filename is None or str(exc.filename) in map(str, stand_ins):
             raise OSError(exc.errno, exc.strerror, str(where)) from exc
         raise
 

@@ -598,16 +598,23 @@ def render(run_dir, out, options: RenderOptions | None = None, progress: bool | 
         return _still(run_dir, out, window, start)
     chunks = [times[i:i + 15] for i in range(0, len(times), 15)]
     tmp = out.with_name(f".{out.stem}.{os.getpid()}.part.mp4")  # one per process
-    from seamujoco.outputs import progress_bar
+    from seamujoco.outputs import naming_failures, progress_bar
 
+    with naming_failures(out, tmp):  # a folder ffmpeg cannot write: one line of ours, not
+        tmp.touch()  # ffmpeg's four
+    try:
+        writer = imageio.get_writer(tmp, fps=options.fps, codec="libx264",
+                                    pixelformat="yuv420p", macro_block_size=16,
+                                    ffmpeg_log_level="error",
+                                    output_params=["-preset", "veryfast", "-crf", "23"])
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
     bar = progress_bar(len(times), progress, f"rendering {out.name}", "frames", unit="frame")
     done = 0
     t0 = time.perf_counter()
     first = None  # (time, frames) when the first frames were written: start-up done
     written = False
-    writer = imageio.get_writer(tmp, fps=options.fps, codec="libx264", pixelformat="yuv420p",
-                                macro_block_size=16, ffmpeg_log_level="error",
-                                output_params=["-preset", "veryfast", "-crf", "23"])
     try:
         workers = min(options.workers, len(chunks))  # no process without frames to draw
         if workers > 1:

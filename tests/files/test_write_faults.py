@@ -95,3 +95,45 @@ def test_a_run_whose_plots_meet_the_full_disk_names_the_plot(folder):
     _one_line(_seamujoco(["run", "short.toml", "--out", str(out)], folder, 60_000),
               "plots/positions.png")
     assert not (out / "summary.json").exists() and not _litter(out)
+
+
+@pytest.fixture()
+def read_only(tmp_path):
+    """A folder nobody may write to: read-only mounted where the tests run as root (whom
+    permission bits do not stop), without write permission otherwise."""
+    import os
+
+    where = tmp_path / "read_only"
+    where.mkdir()
+    if os.geteuid() != 0:
+        where.chmod(0o555)
+        yield where
+        where.chmod(0o755)
+        return
+    mounted = subprocess.run(["mount", "--bind", str(where), str(where)],
+                             capture_output=True).returncode == 0
+    if mounted and subprocess.run(["mount", "-o", "remount,ro,bind", str(where)],
+                                  capture_output=True).returncode == 0:
+        yield where
+    else:
+        pytest.skip("root without a read-only mount: no folder here refuses a write")
+    if mounted:
+        subprocess.run(["umount", str(where)], check=True)
+
+
+@pytest.mark.parametrize("args, names", [
+    (["fmu", "environment", "short.toml", "--out", "{out}/e.fmu"], "e.fmu"),
+    (["render", "run", "--out", "{out}/v.mp4", "--end", "1"], "v.mp4"),
+    (["render", "run", "--out", "{out}/s.png", "--start", "1"], "s.png"),
+    (["hull", "import-wamit", "body", "--length-scale", "1", "--out", "{out}/db.nc"], "db.nc"),
+    (["cosim", "system", "--out", "{out}/co"], "co"),
+    (["study", "study.toml", "--out", "{out}/st", "--workers", "1"], "st"),
+    (["run", "short.toml", "--out", "{out}/run"], "run"),
+])
+def test_a_read_only_folder_is_one_line_naming_the_file(folder, read_only, args, names):
+    """The user's own name in the line, not a temporary one, and none of ffmpeg's lines."""
+    result = _seamujoco([a.format(out=read_only) for a in args], folder)
+    assert result.returncode == 2, result.stderr
+    said = [line for line in result.stderr.splitlines()
+            if not line.startswith(("simulating:", "rendering "))]
+    assert len(said) == 1 and f"{read_only}/{names}: cannot be written" in said[0], said
