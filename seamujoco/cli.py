@@ -96,7 +96,7 @@ def _cmd_sea(args: argparse.Namespace) -> int:
     title = scenario.title or Path(args.scenario).stem
     if args.plot:
         plot_path = _png_path(args.plot)
-        from seamujoco.outputs import plot_sea
+        from seamujoco.plots import plot_sea
 
         plot_sea(env, plot_path, title)
     if args.json:
@@ -259,7 +259,7 @@ def _cmd_hull_info(args: argparse.Namespace) -> int:
         else:
             print("  mean wave drift: none in a calm sea (the database holds its coefficients)")
         if args.plot:
-            from seamujoco.outputs import plot_drift
+            from seamujoco.plots import plot_drift
 
             plot_drift(db, Path(args.plot), scenario.title, g.length,
                        waves.omega if len(waves) else None)

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from seamujoco.errors import InputError
-from seamujoco.outputs import read_csv
+from seamujoco.files import read_csv
 from seamujoco.safe_files import check_archive
 
 CAMERAS = ("overview", "follow", "underwater")
@@ -528,7 +528,7 @@ def _still(run_dir: Path, out: Path, options: RenderOptions, t: float) -> dict:
         image = scene.frame(t)
     finally:
         scene.close()
-    from seamujoco.outputs import replacing
+    from seamujoco.files import replacing
 
     with replacing(out, f".{os.getpid()}.part.png") as tmp:  # one name per process
         Image.fromarray(image).save(tmp, format="PNG")
@@ -598,7 +598,8 @@ def render(run_dir, out, options: RenderOptions | None = None, progress: bool | 
         return _still(run_dir, out, window, start)
     chunks = [times[i:i + 15] for i in range(0, len(times), 15)]
     tmp = out.with_name(f".{out.stem}.{os.getpid()}.part.mp4")  # one per process
-    from seamujoco.outputs import naming_failures, progress_bar
+    from seamujoco.files import naming_failures
+    from seamujoco.outputs import progress_bar
 
     with naming_failures(out, tmp):  # a folder ffmpeg cannot write: one line of ours, not
         tmp.touch()  # ffmpeg's four

@@ -20,7 +20,7 @@ from xml.etree import ElementTree
 
 from seamujoco.cosim import ports
 from seamujoco.errors import InputError, check_memory
-from seamujoco.outputs import naming_failures
+from seamujoco.files import naming_failures
 from seamujoco.safe_files import check_archive, parse_xml, read_xml_file
 
 _LEVEL_NAMES = {0: "CONSTANTS", 1: "GLOBAL_CURRENT_WIND", 2: "SPATIAL_CURRENT_WIND", 3: "WAVES"}
@@ -368,7 +368,7 @@ def _execute(structure: Structure, levels: dict, logged: dict[str, list], out: P
                 value = observer.last_string_values(index[name], [var.reference])[0]
                 fingerprints.setdefault(name, {})[var_name] = (
                     value.decode() if isinstance(value, bytes) else str(value))
-    from seamujoco.outputs import write_atomic, write_csv
+    from seamujoco.files import write_atomic, write_csv
 
     for name, variables in logged.items():
         if done:

@@ -24,8 +24,9 @@ from pathlib import Path
 import numpy as np
 
 from seamujoco.errors import InputError
+from seamujoco.files import write_csv
 from seamujoco.interrupt import pending
-from seamujoco.outputs import save_figure, write_csv
+from seamujoco.plots import save_figure
 from seamujoco.study import stats
 from seamujoco.study.simplified import simplified_method, tz_from_tp
 from seamujoco.study.spec import Case, StudySpec, load_study
@@ -469,7 +470,7 @@ def plot_study(spec: StudySpec, groups, allowable, axes, out: Path,
     Method's."""
     from matplotlib.colors import TwoSlopeNorm
 
-    from seamujoco.outputs import _pyplot
+    from seamujoco.plots import _pyplot
 
     plt = _pyplot()
     name = spec.output.heatmap_metric

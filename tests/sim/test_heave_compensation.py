@@ -12,7 +12,7 @@ import pytest
 
 from seamujoco import load_scenario
 from seamujoco.cli import main
-from seamujoco.outputs import read_csv
+from seamujoco.files import read_csv
 from seamujoco.sim.runner import run
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -37,7 +37,7 @@ def quick_run(tmp_path_factory):
 
 def test_coinciding_slings_are_drawn_once_and_named_together():
     """The forces plot draws slings whose tensions agree within 0.5 % once (issue 16)."""
-    from seamujoco.outputs import _coinciding
+    from seamujoco.plots import _coinciding
 
     a = np.array([1.0, 2.0, 3.0])
     assert _coinciding([a, a * 1.001, a * 1.2, a * 1.2]) == [[0, 1], [2, 3]]
@@ -280,7 +280,7 @@ def test_the_netcdf_dataset_holds_every_csv_column_with_its_units(quick_run):
     significant digits), units from the name's suffix, on the recorded or the DP's times."""
     import xarray as xr
 
-    from seamujoco.outputs import read_csv
+    from seamujoco.files import read_csv
 
     with xr.open_dataset(quick_run / "run.nc", engine="scipy") as ds:
         assert ds.attrs["Conventions"] == "CF-1.8"

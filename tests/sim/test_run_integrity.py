@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import seamujoco
-from seamujoco.outputs import read_csv
+from seamujoco.files import read_csv
 from seamujoco.scenario import Scenario
 from seamujoco.sim import plant
 from seamujoco.sim.runner import scenario_digest

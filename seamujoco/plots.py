@@ -1,0 +1,268 @@
+"""The PNG plots of a run (positions, forces against time and depth, the vessel, the DP),
+of a sea state and of a hull's mean drift, drawn with matplotlib off-screen (Agg) and saved
+whole (seamujoco.files.replacing)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from seamujoco.files import replacing
+
+
+def save_figure(fig, path: Path, dpi: int = 100) -> None:
+    """A matplotlib figure as a PNG, written whole or not at all (``replacing``)."""
+    with replacing(Path(path), ".tmp.png") as tmp:
+        fig.savefig(tmp, dpi=dpi, format="png")
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    # titles and labels carry the user's text: a "$" is a dollar, never mathtext (whose
+    # parse errors would come after the whole simulation)
+    matplotlib.rcParams["text.parse_math"] = False
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _coinciding(series: list[np.ndarray], tolerance: float = 0.005) -> list[list[int]]:
+    """Groups of the series that agree within ``tolerance`` of the largest value (drawn as
+    one curve: the legend says which coincide)."""
+    scale = max(float(np.max(np.abs(x))) for x in series) or 1.0
+    groups: list[list[int]] = []
+    for i, x in enumerate(series):
+        for group in groups:
+            if np.max(np.abs(series[group[0]] - x)) <= tolerance * scale:
+                group.append(i)
+                break
+        else:
+            groups.append([i])
+    return groups
+
+
+def _save_grid(plt, fig, axes, title: str, path: Path) -> None:
+    """A grid (or a column) of time plots: grids, time on the bottom row, the title, saved
+    and closed."""
+    axes = axes.reshape(axes.shape[0], -1)
+    for ax in axes.ravel():
+        ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    fig.suptitle(title)
+    save_figure(fig, path, 100)
+    plt.close(fig)
+
+
+def _depth_bins(depth: np.ndarray, values: np.ndarray, width: float):
+    """Centres, means, minima and maxima of ``values`` in bins of ``width`` m of depth."""
+    index = np.floor(depth / width).astype(int)
+    centres, means, lows, highs = [], [], [], []
+    for k in np.unique(index):
+        inside = values[index == k]
+        centres.append((k + 0.5) * width)
+        means.append(inside.mean())
+        lows.append(inside.min())
+        highs.append(inside.max())
+    return (np.array(centres), np.array(means), np.array(lows), np.array(highs))
+
+
+def plot_run(folder: Path, tables, title: str, payload_height: float | None = None) -> None:
+    """The run's plots, each titled with the scenario:
+
+    - positions.png: the vessel's centre of gravity, the crane tip and the payload about
+      their means (motions of a few decimetres stay readable beside a 9 m crane), and the
+      payload's centre above the local surface with the band in which it is wet, and the
+      winch's commanded and actual speed;
+    - vessel.png: the vessel's six motions;
+    - dp.png: measured, estimated and set north, east and heading, and the thrust commands;
+    - forces_time.png: wire and sling tensions (slings that coincide drawn once and named
+      together), the payload's buoyancy, wave, drag and added-mass forces, and slamming and
+      exit forces on their own scale with their events marked (paper Figs. 7, 8);
+    - forces_depth.png: wave and drag force against depth, mean and envelope per depth bin
+      (paper Fig. 9)."""
+    plt = _pyplot()
+    suffix = f" - {title}" if title else ""
+    v, c, p = tables["vessel"], tables["crane"], tables["payload"]
+
+    fig, axes = plt.subplots(5, 1, figsize=(10, 13), sharex=True, constrained_layout=True)
+    for ax, axis in zip(axes[:3], "xyz", strict=True):
+        for t, x, name in ((v["time_s"], v[f"cog_{axis}_m"], "vessel centre of gravity"),
+                           (c["time_s"], c[f"crane_tip_{axis}_m"], "crane tip"),
+                           (p["time_s"], p[f"payload_{axis}_m"], "payload")):
+            ax.plot(t, x - x.mean(), lw=0.9, label=f"{name} (mean {x.mean():.2f} m)")
+        ax.set_ylabel(f"{axis} about the mean [m]")
+        ax.legend(loc="upper right", fontsize=8)
+    above = -p["payload_depth_m"]
+    axes[3].plot(p["time_s"], above, lw=0.9, color="tab:green", label="payload centre")
+    if payload_height:
+        axes[3].axhspan(-payload_height / 2, payload_height / 2, color="tab:blue", alpha=0.15,
+                        label="partly wet (centre within half the height of the surface)")
+    axes[3].axhline(0.0, color="tab:blue", lw=0.8)
+    axes[3].set_ylabel("above the local surface [m]")
+    axes[3].legend(loc="upper right", fontsize=8)
+    # the winch: what it was asked for (the heave compensator's command, before the limits)
+    # and what it ran at; where they part, its speed or acceleration limit held
+    axes[4].plot(c["time_s"], c["winch_command_m_s"], lw=0.9, ls="--", color="tab:grey",
+                 label="command")
+    axes[4].plot(c["time_s"], c["winch_speed_m_s"], lw=0.9, color="tab:purple",
+                 label="actual (> 0 pays out)")
+    axes[4].set_ylabel("winch speed [m/s]")
+    axes[4].legend(loc="upper right", fontsize=8)
+    _save_grid(plt, fig, axes, f"Positions{suffix}", folder / "positions.png")
+
+    fig, axes = plt.subplots(3, 2, figsize=(12, 8), sharex=True, constrained_layout=True)
+    for ax, (key, label) in zip(axes.T.ravel(), (
+            ("north_m", "surge: north [m]"), ("east_m", "sway: east [m]"),
+            ("cog_z_m", "heave: centre of gravity z [m]"), ("roll_deg", "roll [deg]"),
+            ("pitch_deg", "pitch [deg]"), ("heading_deg", "heading [deg]")), strict=True):
+        ax.plot(v["time_s"], v[key], lw=0.9)
+        ax.set_ylabel(label)
+    _save_grid(plt, fig, axes, f"Vessel motions{suffix}", folder / "vessel.png")
+
+    dp = tables.get("dp")
+    if dp and len(dp.get("time_s", ())):
+        fig, axes = plt.subplots(3, 2, figsize=(12, 8), sharex=True, constrained_layout=True)
+        for ax, (name, unit) in zip(axes[:, 0], (("north", "m"), ("east", "m"),
+                                                 ("heading", "deg")), strict=True):
+            for kind, style in (("measured", "-"), ("estimated", "--"), ("set", ":")):
+                ax.plot(dp["time_s"], dp[f"{name}_{kind}_{unit}"], style, lw=0.9, label=kind)
+            ax.set_ylabel(f"{name} [{unit}]")
+            ax.legend(loc="upper right", fontsize=8)
+        for ax, (key, label) in zip(axes[:, 1], (
+                ("surge_force_command_N", "surge force command [kN]"),
+                ("sway_force_command_N", "sway force command [kN]"),
+                ("yaw_moment_command_N_m", "yaw moment command [kN m]")), strict=True):
+            ax.plot(dp["time_s"], dp[key] / 1e3, lw=0.9, color="tab:red")
+            ax.set_ylabel(label)
+        _save_grid(plt, fig, axes, f"Dynamic positioning: pose and commands{suffix}",
+                   folder / "dp.png")
+
+    t = p["time_s"]
+    fig, axes = plt.subplots(3, 1, figsize=(10, 10), sharex=True, constrained_layout=True)
+    axes[0].plot(c["time_s"], c["wire_tension_N"] / 1e3, lw=1.0, label="wire tension (tip)")
+    slings = [p[f"sling_{i}_tension_N"] for i in range(1, 5)]
+    for group in _coinciding(slings):
+        names = " and ".join(str(i + 1) for i in group)
+        label = f"slings {names} (coincide)" if len(group) > 1 else f"sling {names}"
+        axes[0].plot(t, slings[group[0]] / 1e3, lw=0.7, label=label)
+    axes[0].set_ylabel("tension [kN]")
+    magnitude = {name: np.sqrt(sum(p[f"{name}_force_{a}_N"] ** 2 for a in "xyz"))
+                 for name in ("wave", "drag", "added_mass")}
+    axes[1].plot(t, p["buoyancy_N"] / 1e3, label="buoyancy")
+    axes[1].plot(t, magnitude["wave"] / 1e3, lw=0.8, label="|wave force|")
+    axes[1].plot(t, magnitude["drag"] / 1e3, lw=0.8, label="|drag force|")
+    axes[1].plot(t, magnitude["added_mass"] / 1e3, lw=0.8, label="|added-mass force|")
+    axes[1].set_ylabel("force on the payload [kN]")
+    axes[2].plot(t, p["slamming_force_N"] / 1e3, color="tab:red", label="slamming")
+    axes[2].plot(t, p["exit_force_N"] / 1e3, color="tab:purple", label="exit")
+    events = t[(p["slamming_force_N"] > 0) & (np.r_[0.0, p["slamming_force_N"][:-1]] <= 0)]
+    for k, when in enumerate(events):
+        for ax in axes:
+            ax.axvline(when, color="tab:red", lw=0.6, alpha=0.5,
+                       label="slamming starts" if k == 0 and ax is axes[2] else None)
+    axes[2].set_ylabel("splash-zone force [kN]")
+    for ax in axes:
+        ax.legend(loc="upper right", fontsize=8)
+    _save_grid(plt, fig, axes, f"Crane and payload forces{suffix}",
+               folder / "forces_time.png")
+
+    fig, ax = plt.subplots(figsize=(8, 6), constrained_layout=True)
+    wet = p["submerged_fraction"] > 0
+    depth = p["payload_depth_m"][wet]
+    if depth.size:
+        width = max((depth.max() - depth.min()) / 40.0, 0.05)
+        for name, colour in (("wave", "tab:blue"), ("drag", "tab:orange")):
+            centre, mean, low, high = _depth_bins(depth, magnitude[name][wet] / 1e3, width)
+            ax.fill_betweenx(centre, low, high, color=colour, alpha=0.25,
+                             label=f"|{name} force|: envelope per {width:.2g} m")
+            ax.plot(mean, centre, color=colour, label=f"|{name} force|: mean")
+    else:
+        ax.text(0.5, 0.5, "the payload was not in the water", transform=ax.transAxes,
+                ha="center", va="center")
+    ax.invert_yaxis()
+    ax.set_xlabel("force [kN]")
+    ax.set_ylabel("payload centre depth below the surface [m]")
+    ax.set_title(f"Wave and drag force against depth{suffix}")
+    ax.grid(alpha=0.3)
+    if depth.size:
+        ax.legend(fontsize=8)
+    save_figure(fig, folder / "forces_depth.png", 100)
+    plt.close(fig)
+
+
+def plot_sea(env, path: Path, title: str) -> None:
+    """The target spectrum with the realised components, and the elevation at the origin."""
+    plt = _pyplot()
+    waves = env.waves
+    target = env.target_spectrum()
+    fig, (ax_s, ax_t) = plt.subplots(2, 1, figsize=(9, 7), constrained_layout=True)
+    if target is not None and target.kind != "none":
+        _lo, hi = target.support()
+        top = 1.3 * float(waves.omega.max()) if len(waves) else hi
+        w = np.linspace(0.0, min(hi, top), 2000)
+        ax_s.plot(w, target.density(w), "k-", label=f"target {target.kind}")
+    if len(waves):
+        density = waves.amplitude**2 / (2.0 * waves.bandwidth)
+        ax_s.bar(waves.omega, density, width=waves.bandwidth, alpha=0.45, color="tab:blue",
+                 edgecolor="tab:blue", label=f"{len(waves)} realised components")
+    ax_s.set_xlabel("omega [rad/s]")
+    ax_s.set_ylabel("S(omega) [m^2 s/rad]")
+    ax_s.set_title(f"Wave spectrum{' - ' + title if title else ''}  (Hs realised "
+                   f"{waves.hs:.2f} m)")
+    ax_s.legend()
+    ax_s.grid(alpha=0.3)
+    duration = 20.0 * (2.0 * math.pi / float(waves.omega[0])) if len(waves) else 100.0
+    t = np.linspace(0.0, duration, 4000)
+    zeta = np.array([env.elevation(0.0, 0.0, ti) for ti in t]).ravel()
+    ax_t.plot(t, zeta, "tab:blue", lw=0.9)
+    ax_t.set_xlabel("time [s]")
+    ax_t.set_ylabel("zeta(0, 0, t) [m]")
+    ax_t.set_title(f"Surface elevation at the origin  (fingerprint {env.fingerprint()[:12]})")
+    ax_t.grid(alpha=0.3)
+    save_figure(fig, path, 110)
+    plt.close(fig)
+
+
+def plot_drift(db, path: Path, title: str, length: float, sea_omega=None) -> None:
+    """The database's mean drift coefficients against the wave period, one line per heading
+    relative to the vessel (WAMIT's convention: 180 deg head seas), in the non-dimensional
+    forms of WAMIT's .8 file, D / (rho g L) for surge and sway and D / (rho g L^2) for yaw;
+    ``sea_omega`` (K,): a sea's component frequencies, whose periods are shaded."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(3, 1, figsize=(9, 9), sharex=True, constrained_layout=True)
+    period = 2.0 * math.pi / db.omega
+    wanted = np.radians([0.0, 45.0, 90.0, 135.0, 180.0])
+    headings = sorted({int(np.argmin(np.abs(np.angle(np.exp(1j * (db.heading - b))))))
+                       for b in wanted})
+    scale = (db.rho * db.g * length, db.rho * db.g * length, db.rho * db.g * length**2)
+    names = ("surge: D / (rho g L)", "sway: D / (rho g L)", "yaw: D / (rho g L^2)")
+    kind = {0: "following", 45: "", 90: "beam, from starboard", 135: "", 180: "head"}
+    for k, (ax, name) in enumerate(zip(axes, names, strict=True)):
+        for j in headings:
+            deg = round(math.degrees(db.heading[j])) % 360
+            note = f" ({kind[deg]})" if kind.get(deg) else ""
+            ax.plot(period, db.drift[:, j, k] / scale[k],
+                    label=f"waves towards {deg} deg{note}")
+        ax.axhline(0.0, color="0.5", lw=0.8)
+        ax.set_ylabel(name)
+        ax.grid(alpha=0.3)
+    if sea_omega is not None:
+        omega = np.asarray(sea_omega, float)
+        for ax in axes:
+            ax.axvspan(2.0 * math.pi / float(omega.max()), 2.0 * math.pi / float(omega.min()),
+                       color="tab:blue", alpha=0.07, lw=0)
+        axes[0].text(0.99, 0.95, "shaded: the periods of the scenario's sea", ha="right",
+                     va="top", transform=axes[0].transAxes, fontsize=8)
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("wave period [s]")
+    longest = 25.0 if sea_omega is None else max(25.0, 3.0 * math.pi / float(omega.min()))
+    axes[-1].set_xlim(float(period.min()), min(longest, float(period.max())))
+    fig.suptitle("Mean wave drift coefficients, vessel axes, per unit amplitude squared"
+                 f"{chr(10) + title if title else ''}")
+    save_figure(fig, path, 100)
+    plt.close(fig)
