@@ -110,6 +110,9 @@ class LiftLoads:
             hook_volume=params.hook_displacement, hook_drag_area=params.hook_drag,
             wire_area=params.wire_metallic_area, dt=model.opt.timestep,
             wire_ca=c.wire_added_mass, hook_ca=c.hook_added_mass))
+        # views of the two fields set every step (a view's item is 3 times quicker to set)
+        self._payout_speed, self._payout_rate = self.params["payout_speed"], self.params[
+            "payout_rate"]
         self.outputs = np.zeros(1, _lift_kernel.LIFT_OUTPUTS)
         self.out = self.outputs.view(np.float64)  # the same numbers, by OUTPUT_INDEX
         dof = self.h.payload_dof
@@ -201,8 +204,8 @@ class LiftLoads:
         """The loads of the step about to be taken with ``payout_speed`` (once per step: the
         change of the payout speed since the last call is the winch's acceleration)."""
         self.build_up.follow(t)
-        self.params["payout_speed"] = payout_speed
-        self.params["payout_rate"] = (payout_speed - self.last_payout) / self.model.opt.timestep
+        self._payout_speed[0] = payout_speed
+        self._payout_rate[0] = (payout_speed - self.last_payout) / self.model.opt.timestep
         self.last_payout = payout_speed
         _lift_kernel.lift_loads_kernel(t, *self.kernel_arguments)
         if self.compensator is not None:  # the gas pushes the sheave up (the slide's -axis)

@@ -97,11 +97,11 @@ class _Extremes:
             self.contact_force = max(self.contact_force, total)
         self.last_vz = vz
 
-    def update(self, tension: float, slings, out, dt: float, t: float) -> None:
-        """After each step at time t: tension (N), the four sling tensions, the lift kernel's
-        outputs (a LIFT_OUTPUTS record; seamujoco.sim._stepping.extremes_kernel)."""
-        _stepping.extremes_kernel(self.state, tension, *slings, out["slamming_N"],
-                                  out["exit_N"], out["submerged_fraction"], dt, t)
+    def update(self, tension: float, slings, splash, dt: float, t: float) -> None:
+        """After each step at time t: tension (N), the four sling tensions, the payload's
+        slamming and exit forces (N) and submerged fraction (seamujoco.sim._stepping
+        .extremes_kernel)."""
+        _stepping.extremes_kernel(self.state, tension, *slings, *splash, dt, t)
 
 
 def recorded_summary(out_dir: Path, digest: str) -> dict | None:
@@ -321,6 +321,12 @@ class _StepLoop:
         self.vz_dof = sim.lift.h.payload_dof + 2
         self.fast = (_CompiledSteps(sim, dp, driver, extremes, statistics_from, self.box)
                      if compiled else None)
+        # views into MjData's fixed buffers and the lift's outputs, taken once: MjData's
+        # properties make a new array at every access
+        d, outputs = sim.data, sim.lift.outputs
+        self._sensors, self._qvel, self._qacc = d.sensordata, d.qvel, d.qacc
+        self._slings = tuple(int(a) for a in sim.lift.h.sling_sensors)
+        self._splash = (outputs["slamming_N"], outputs["exit_N"], outputs["submerged_fraction"])
         self.status, self.failure = "completed", None
         self.done = 0
 
@@ -331,15 +337,16 @@ class _StepLoop:
         """The extremes after a step, from the statistics' start."""
         if now < self.statistics_from:
             return
-        m, d, loads = self.sim.model, self.sim.data, self.sim.lift
-        sensors = d.sensordata
-        a0, a1, a2, a3 = loads.h.sling_sensors
-        self.extremes.update(lift.wire_tension(d, loads.h), (sensors[a0], sensors[a1],
-                             sensors[a2], sensors[a3]), loads.outputs[0], self.dt, now)
+        d, sensors = self.sim.data, self._sensors
+        a0, a1, a2, a3 = self._slings
+        slam, exit_force, fraction = self._splash
+        self.extremes.update(lift.wire_tension(d, self.sim.lift.h), (sensors[a0], sensors[a1],
+                             sensors[a2], sensors[a3]), (slam[0], exit_force[0], fraction[0]),
+                             self.dt, now)
         if d.ncon:
-            self.extremes.contact(m, d, self.box, d.qvel[self.vz_dof])
+            self.extremes.contact(self.sim.model, d, self.box, self._qvel[self.vz_dof])
         else:
-            self.extremes.last_vz = d.qvel[self.vz_dof]
+            self.extremes.last_vz = self._qvel[self.vz_dof]
 
     def _record_after(self, k: int) -> bool:
         """The record after step k where one is due; False (and the failure) if it found one."""
@@ -426,7 +433,7 @@ class _StepLoop:
         # MuJoCo resets a non-finite state (time back to 0) and warns; a non-finite
         # acceleration is caught here before it reaches the state
         now = d.time
-        if now < started + 0.5 * self.dt or not math.isfinite(d.qacc[0]):
+        if now < started + 0.5 * self.dt or not math.isfinite(self._qacc[0]):
             self._unstable(_divergence(self.sim.model, d, started + self.dt, self.log,
                                        step_start=started))
             return False

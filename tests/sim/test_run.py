@@ -221,10 +221,9 @@ def test_a_model_that_saw_another_environment_fails_the_run(tmp_path, monkeypatc
 def test_slack_events_and_snap_loads_from_the_per_step_extremes():
     """Synthetic steps: sling 1 goes slack twice; the snap is the largest tension in the
     second after a wire or sling tightens again, not a peak outside that window."""
-    from seamujoco.hydro._lift_kernel import LIFT_OUTPUTS
     from seamujoco.sim.runner import _Extremes
 
-    out = np.zeros(1, LIFT_OUTPUTS)[0]
+    splash = (0.0, 0.0, 0.0)  # no slamming, exit force or submergence
     ex = _Extremes()
     dt = 0.01
     steps = [(5e4, (1e4, 1e4, 1e4, 1e4))] * 10 + [(4e4, (0.0, 1e4, 1e4, 1e4))] * 5 \
@@ -232,7 +231,7 @@ def test_slack_events_and_snap_loads_from_the_per_step_extremes():
         + [(7e4, (1e4, 1e4, 1e4, 1e4))] + [(5e4, (0.0, 1e4, 1e4, 1e4))] * 3 \
         + [(6e4, (2e4, 1e4, 1e4, 1e4))]
     for k, (tension, slings) in enumerate(steps):
-        ex.update(tension, slings, out, dt, k * dt)
+        ex.update(tension, slings, splash, dt, k * dt)
     assert ex.slack_events == 2
     assert ex.snap == 9e4  # the 7e4 peak came outside a snap window
     assert ex.wire == [4e4, 9e4] and ex.sling == [0.0, 3e4]
