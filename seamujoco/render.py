@@ -581,7 +581,7 @@ def render(run_dir, out, options: RenderOptions | None = None, progress: bool | 
     if frames > MAX_FRAMES:
         raise InputError(f"--speedup {options.speedup:g}: {frames:.3g} frames at --fps "
                          f"{options.fps:g}, more than {MAX_FRAMES} (about "
-                         f"{frames / 20 / 3600:.1f} h of drawing); raise --speedup or shorten "
+                         f"{frames / 20 / 3600:.3g} h of drawing); raise --speedup or shorten "
                          "--start/--end")
     times = frame_times(start, end, options.fps, options.speedup)
     if not len(times):

@@ -158,8 +158,9 @@ def environment_fmu(sc, out: Path, points: int = 1, components: int | None = Non
         raise InputError(f"--points = {points}: must be between 1 and 1000")
     env = Environment.realise(sc) if env is None else env
     count = len(env.waves) if components is None else components
-    if not 0 <= count <= len(env.waves):
-        raise InputError(f"--components = {components}: must be between 0 and the "
+    least = min(1, len(env.waves))  # of a sea with waves, at least one is sent
+    if not least <= count <= len(env.waves):
+        raise InputError(f"--components = {components}: must be between {least} and the "
                          f"{len(env.waves)} components the scenario realises")
     if fmi not in (2, 3):
         raise InputError(f"--fmi {fmi}: must be 2 or 3")

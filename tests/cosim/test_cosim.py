@@ -359,3 +359,22 @@ def test_a_cosimulation_whose_rows_cannot_fit_in_memory_is_refused_first(quick_s
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "20000 communication steps of" in err, err
     assert "1.0 MiB are free; take a longer --step" in err and not out.exists()
+
+
+@pytest.mark.parametrize("kind, components, least", [
+    ("environment", "0", 1), ("environment", "25", 1), ("vessel", "-1", 0), ("lift", "25", 0),
+    ("lift", "100000", 0),
+])
+def test_fmu_components_outside_the_realised_sea_are_one_line(tmp_path, capsys, kind,
+                                                              components, least):
+    """Between 0 (a consumer that takes no waves) or 1 (an environment sends at least one of
+    a sea with waves) and the 24 the scenario realises: an environment with --components 0
+    was an internal error, --components 100000 ran for minutes at 3.8 GB."""
+    from seamujoco.cli import main
+
+    out = tmp_path / f"{kind}.fmu"
+    assert main(["fmu", kind, str(QUICK), "--out", str(out), "--components", components]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1, err
+    assert f"--components = {components}: must be between {least} and the 24" in err
+    assert not list(tmp_path.iterdir())

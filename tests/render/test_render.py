@@ -173,6 +173,9 @@ def test_a_png_takes_any_size_a_video_sides_in_macroblocks(run_dir, tmp_path, ca
     (["--fps", "0"], "--fps = 0"), (["--width", "100000"], "--width = 100000"),
     (["--start", "3.0", "--end", "3.01"], "holds no frame"),
     (["--start", "nan"], "--start = nan"),
+    # too many frames, with how long they would take (a number, not 300 digits of one)
+    (["--speedup", "1e-4"], "more than 36000 (about 83.3 h of drawing)"),
+    (["--speedup", "1e-300"], "(about 8.33e+297 h of drawing)"),
 ])
 def test_bad_render_options_are_one_line_exit_2(run_dir, tmp_path, capsys, args, expected):
     out = tmp_path / "x.mp4"
