@@ -557,12 +557,46 @@ def _has_index(path: Path) -> bool:
         return False
 
 
+def _draw(writer, chunks: list, run_dir: Path, options: RenderOptions, bar):
+    """Every chunk's frames drawn (in options.workers processes, at most one a chunk) and
+    appended to ``writer`` in order; returns (time, frames) when the first chunk was out."""
+    import multiprocessing
+    import time
+
+    first, done = None, 0
+    workers = min(options.workers, len(chunks))  # no process without frames to draw
+    if workers > 1:
+        # one llvmpipe thread per drawing process: the processes share out the cores
+        os.environ.setdefault("LP_NUM_THREADS", "1")
+        ctx = multiprocessing.get_context("spawn")
+        with ctx.Pool(workers, _worker_init, (str(run_dir), options)) as pool:
+            for frames in pool.imap(_worker_frames, chunks):
+                if first is None:
+                    first = (time.perf_counter(), len(frames))
+                for image in frames:
+                    writer.append_data(image)
+                done += len(frames)
+                bar.advance_to(done)
+        return first
+    _worker_init(str(run_dir), options)
+    try:
+        for chunk in chunks:
+            for image in _worker_frames(chunk):
+                writer.append_data(image)
+            if first is None:
+                first = (time.perf_counter(), len(chunk))
+            done += len(chunk)
+            bar.advance_to(done)
+    finally:
+        _WORKER.pop("scene").close()
+    return first
+
+
 def render(run_dir, out, options: RenderOptions | None = None, progress: bool | None = None
            ) -> dict:
     """Render a recorded run into an MP4, or its frame at options.start into a PNG; returns
     {"frames", "seconds", "fps_drawn", "fps_after_startup"} (frames per second overall, and
     once the first frames are out)."""
-    import multiprocessing
     import time
 
     import imageio.v2 as imageio
@@ -597,64 +631,29 @@ def render(run_dir, out, options: RenderOptions | None = None, progress: bool | 
                          else min(start + STILL_INSET_S, recorded[-1]))
         return _still(run_dir, out, window, start)
     chunks = [times[i:i + 15] for i in range(0, len(times), 15)]
-    tmp = out.with_name(f".{out.stem}.{os.getpid()}.part.mp4")  # one per process
-    from seamujoco.files import naming_failures
+    from seamujoco.files import replacing
     from seamujoco.outputs import progress_bar
 
-    with naming_failures(out, tmp):  # a folder ffmpeg cannot write: one line of ours, not
-        tmp.touch()  # ffmpeg's four
-    try:
+    with replacing(out, f".{os.getpid()}.part.mp4") as tmp:  # one name per process
+        tmp.touch()  # a folder ffmpeg cannot write: one line of ours, not ffmpeg's four
         writer = imageio.get_writer(tmp, fps=options.fps, codec="libx264",
                                     pixelformat="yuv420p", macro_block_size=16,
                                     ffmpeg_log_level="error",
                                     output_params=["-preset", "veryfast", "-crf", "23"])
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    bar = progress_bar(len(times), progress, f"rendering {out.name}", "frames", unit="frame")
-    done = 0
-    t0 = time.perf_counter()
-    first = None  # (time, frames) when the first frames were written: start-up done
-    written = False
-    try:
-        workers = min(options.workers, len(chunks))  # no process without frames to draw
-        if workers > 1:
-            # one llvmpipe thread per drawing process: the processes share out the cores
-            os.environ.setdefault("LP_NUM_THREADS", "1")
-            ctx = multiprocessing.get_context("spawn")
-            with ctx.Pool(workers, _worker_init, (str(run_dir), options)) as pool:
-                for frames in pool.imap(_worker_frames, chunks):
-                    if first is None:
-                        first = (time.perf_counter(), len(frames))
-                    for image in frames:
-                        writer.append_data(image)
-                    done += len(frames)
-                    bar.advance_to(done)
-        else:
-            _worker_init(str(run_dir), options)
-            try:
-                for chunk in chunks:
-                    for image in _worker_frames(chunk):
-                        writer.append_data(image)
-                    if first is None:
-                        first = (time.perf_counter(), len(chunk))
-                    done += len(chunk)
-                    bar.advance_to(done)
-            finally:
-                _WORKER.pop("scene").close()
-        writer.close()
-        # ffmpeg writes the index (moov) last: a full disk leaves a video without one, and
-        # ffmpeg's writer does not always say so
-        if not _has_index(tmp):
-            raise InputError(f"--out {out}: the video could not be written whole (is the disk "
-                             "full?); nothing was replaced")
-        os.replace(tmp, out)
-        written = True
-    finally:
-        writer.close()
-        bar.close()
-        if not written:
-            tmp.unlink(missing_ok=True)  # no half video left beside the wanted one
+        bar = progress_bar(len(times), progress, f"rendering {out.name}", "frames",
+                           unit="frame")
+        t0 = time.perf_counter()
+        try:
+            first = _draw(writer, chunks, run_dir, options, bar)
+            writer.close()
+            # ffmpeg writes the index (moov) last: a full disk leaves a video without one,
+            # and ffmpeg's writer does not always say so
+            if not _has_index(tmp):
+                raise InputError(f"--out {out}: the video could not be written whole (is the "
+                                 "disk full?); nothing was replaced")
+        finally:
+            writer.close()
+            bar.close()
     end_time = time.perf_counter()
     seconds = end_time - t0
     steady = (len(times) - first[1]) / (end_time - first[0]) if first and len(chunks) > 1 \
