@@ -145,19 +145,23 @@ def _cmd_hull_build(args: argparse.Namespace) -> int:
                              "0 < MIN <= MAX <= 20, N a whole number from 1 to 1000")
         omegas = np.linspace(lo, hi, int(n))
     data = vessel_data(scenario.vessel, c.rho_water, c.g, load_database=False)
-    stem = Path(args.scenario).stem if args.scenario else scenario.vessel.hull
-    out = Path(args.out) if args.out else Path(f"{stem}.hydro.nc")
+    # beside the scenario by default (never inside the package): the file it names
+    out = (Path(args.out) if args.out else Path(args.scenario).with_suffix(".hydro.nc")
+           if args.scenario else Path(f"{scenario.vessel.hull}.hydro.nc"))
     headings = np.radians(np.arange(0.0, 360.0, args.heading_step_deg))
     body = bem.capytaine_body(data.mesh.vertices, data.mesh.faces, data.centre_of_gravity)
     memory = bem.solver_memory(body)
-    check_memory(memory, f"vessel.panel_size_m = {scenario.vessel.panel_size_m:g}: "
-                 f"{body.mesh.nb_faces} wetted panels for the BEM solve", "use larger panels")
+    what = (f"vessel.mesh_file = {scenario.vessel.mesh_file!r}" if scenario.vessel.hull == "mesh"
+            else f"vessel.panel_size_m = {scenario.vessel.panel_size_m:g}")
+    check_memory(memory, f"{what}: {body.mesh.nb_faces} wetted panels for the BEM solve",
+                 "use larger panels")
     symmetry = type(body.mesh).__name__ == "ReflectionSymmetricMesh"
+    estimate = bem.estimated_seconds(body, len(omegas), len(headings))
     print(f"Capytaine: {body.mesh.nb_faces} wetted panels (+{body.lid_mesh.nb_faces} lid"
           f"{', solved on the mirror half' if symmetry else ''}), {len(omegas)} frequencies "
           "and infinity, "
-          f"{len(headings)} headings, depth {depth:g} m; about {memory / 2**20:.0f} MiB",
-          flush=True)
+          f"{len(headings)} headings, depth {depth:g} m; about {memory / 2**20:.0f} MiB and "
+          f"{_duration(estimate)} (as on a 2-core machine)", flush=True)
     start = time.monotonic()
     # the frequencies and infinity, each a solve: the run's progress (a bar on a terminal,
     # lines in a log)
@@ -175,6 +179,30 @@ def _cmd_hull_build(args: argparse.Namespace) -> int:
     bem.save(ds, out, attrs)
     print(f"written {out} in {time.monotonic() - start:.0f} s; use it with [vessel] database = "
           f"{str(out)!r}")
+    return 0
+
+
+def _duration(seconds: float) -> str:
+    """A duration as people say it: s, min or h."""
+    if seconds < 90:
+        return f"{seconds:.0f} s"
+    return f"{seconds / 60:.0f} min" if seconds < 5400 else f"{seconds / 3600:.1f} h"
+
+
+def _cmd_hull_loft(args: argparse.Namespace) -> int:
+    from seamujoco.hydro.hull_file import TRIMESH_FORMATS
+    from seamujoco.hydro.offsets import lofted_hull, read_offsets
+
+    if not (math.isfinite(args.panel_size) and 0.05 <= args.panel_size <= 50.0):
+        raise InputError(f"--panel-size = {args.panel_size:g}: must be within [0.05, 50] m")
+    out = Path(args.out) if args.out else Path(args.offsets).with_suffix(".obj")
+    if out.suffix.lower() not in TRIMESH_FORMATS:
+        raise InputError(f"--out = {str(out)!r}: must end in one of {', '.join(TRIMESH_FORMATS)}")
+    mesh = lofted_hull(read_offsets(Path(args.offsets)), args.panel_size)
+    mesh.export(out)
+    low, high = mesh.bounds
+    print(f"written {out}: {len(mesh.faces)} faces, {high[0] - low[0]:.4g} x "
+          f"{high[1] - low[1]:.4g} x {high[2] - low[2]:.4g} m, {mesh.volume:.6g} m^3 to the deck")
     return 0
 
 
@@ -650,8 +678,8 @@ def build_parser() -> argparse.ArgumentParser:
     build = hull_sub.add_parser("build", help="compute the BEM database with Capytaine")
     build.add_argument("scenario", nargs="?", help="scenario whose [vessel] to use (default: "
                        "the paper's barge)")
-    build.add_argument("--out", help="NetCDF file (default: SCENARIO.hydro.nc, or "
-                       "<hull>.hydro.nc, in the current folder)")
+    build.add_argument("--out", help="NetCDF file (default: SCENARIO.hydro.nc beside the "
+                       "scenario; without one <hull>.hydro.nc in the current folder)")
     build.add_argument("--frequencies", nargs=3, type=float, metavar=("MIN", "MAX", "N"),
                        help="omega range in rad/s and count (default 0.05 to 4 every 0.05)")
     build.add_argument("--heading-step-deg", type=float, default=15.0,
@@ -659,6 +687,13 @@ def build_parser() -> argparse.ArgumentParser:
     build.add_argument("--finite-depth", action="store_true",
                        help="use the scenario's water depth instead of deep water")
     build.set_defaults(func=_cmd_hull_build)
+    loft = hull_sub.add_parser("loft", help="a closed hull mesh from an offset table "
+                               "(seamujoco.hydro.offsets), for vessel.hull = \"mesh\"")
+    loft.add_argument("offsets", help="TOML offset table")
+    loft.add_argument("--out", help="mesh file (.obj, .stl, .ply, .off; default: the table's "
+                      "name with .obj)")
+    loft.add_argument("--panel-size", type=float, default=2.0, help="panel size, m")
+    loft.set_defaults(func=_cmd_hull_loft)
     imp = hull_sub.add_parser("import-wamit", help="a database from WAMIT .1/.3 files")
     imp.add_argument("prefix", help="path of the WAMIT output without extension")
     imp.add_argument("scenario", nargs="?", help="scenario whose [vessel] the data belong to")

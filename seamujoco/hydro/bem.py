@@ -160,6 +160,26 @@ def solver_memory(body) -> float:
     return 3.0 * 16.0 * panels**2 / 2**planes
 
 
+SOLVE_SECONDS = (0.75, 888, 1.2)
+"""A frequency's solve with the Kochin functions, measured on the project's 2-core machine:
+(seconds, at that many hull and lid panels, growing with the panels to this power) on a
+mirror half; twice that for each mirror plane the mesh lacks."""
+
+
+def estimated_seconds(body, n_omegas: int, n_headings: int) -> float:
+    """About how long :func:`solve` takes on a 2-core machine (s), from SOLVE_SECONDS: the
+    influence matrices dominate, the headings add little (their right-hand sides share the
+    factorised matrix)."""
+    seconds, reference, power = SOLVE_SECONDS
+    panels = body.mesh.nb_faces + (body.lid_mesh.nb_faces if body.lid_mesh is not None else 0)
+    planes = 0
+    mesh = body.mesh
+    while hasattr(mesh, "half"):
+        planes, mesh = planes + 1, mesh.half
+    per_solve = seconds * (panels / reference) ** power * 2.0 ** (1 - planes)
+    return (n_omegas + 1) * per_solve * (1.0 + 0.01 * n_headings)
+
+
 def _release_capytaine_matrices() -> None:
     """Capytaine 3.0 caches NestedBlockCirculantMatrix.to_BlockCirculantMatrix with
     functools.lru_cache (128 entries, the matrices held by it): on a mesh with two mirror

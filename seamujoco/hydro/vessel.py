@@ -15,13 +15,11 @@ from scipy import optimize
 from seamujoco.errors import InputError
 from seamujoco.hydro.bem import HydroDatabase
 from seamujoco.hydro.hull import HullGeometry, box_draft, hull_mesh
+from seamujoco.hydro.hull_file import floated_hull, mesh_fingerprint, read_hull_mesh
 from seamujoco.hydro.hydrostatics import Hydrostatics, hydrostatics
 
 #: Ship-shaped defaults: bilge radius, rake fraction and rake height (m, -, m).
 SHIP_DEFAULTS = (1.2, 0.15, 1.2)
-#: Attributes a database must share with the vessel it is used for.
-GEOMETRY_KEYS = ("hull", "length_m", "beam_m", "depth_m", "draft_m", "bilge_radius_m",
-                 "bow_rake_fraction", "bow_rake_height_m")
 
 
 def assets_dir() -> Path:
@@ -65,9 +63,13 @@ class VesselData:
 
     def geometry_attrs(self) -> dict:
         g = self.geometry
-        return {"hull": self.settings.hull, "length_m": g.length, "beam_m": g.beam,
-                "depth_m": g.depth, "draft_m": g.draft, "bilge_radius_m": g.bilge_radius,
-                "bow_rake_fraction": g.bow_rake_fraction, "bow_rake_height_m": g.bow_rake_height}
+        attrs = {"hull": self.settings.hull, "length_m": g.length, "beam_m": g.beam,
+                 "depth_m": g.depth, "draft_m": g.draft, "bilge_radius_m": g.bilge_radius,
+                 "bow_rake_fraction": g.bow_rake_fraction,
+                 "bow_rake_height_m": g.bow_rake_height}
+        if self.settings.hull == "mesh":
+            attrs["mesh_sha256"] = mesh_fingerprint(self.mesh)
+        return attrs
 
 
 def _geometry(spec, rho: float) -> HullGeometry:
@@ -96,15 +98,66 @@ def _geometry(spec, rho: float) -> HullGeometry:
     return HullGeometry(L, B, D, draft, r, frac, rake)
 
 
+def _mesh_hull(spec, rho: float) -> tuple[HullGeometry, trimesh.Trimesh]:
+    """A mesh hull floated at its draft, and its main dimensions from the mesh's bounds."""
+    mesh = read_hull_mesh(Path(spec.mesh_file))
+    if len(mesh.faces) > MAX_PANELS:
+        raise InputError(f"vessel.mesh_file = {spec.mesh_file!r}: {len(mesh.faces)} faces, more "
+                         f"than {MAX_PANELS}; coarsen the mesh")
+    mesh, draft = floated_hull(mesh, spec.mass_kg, rho)
+    size = mesh.bounds[1] - mesh.bounds[0]
+    if not (size[0] > size[1] and size[0] > size[2]):
+        raise InputError(f"vessel.mesh_file = {spec.mesh_file!r}: {size[0]:.3g} m long, "
+                         f"{size[1]:.3g} m wide and {size[2]:.3g} m deep; its length must be "
+                         "along x and exceed its beam and depth")
+    return HullGeometry(*(float(v) for v in size), draft), mesh
+
+
+PAPER_BARGE = (36.25, 9.6, 2.7, 574_000.0)
+"""Length, beam, depth (m) and mass (kg) of the paper's barge, which the default thrusters
+and crane base are drawn for."""
+
+
+def _sized_defaults(spec, geom: HullGeometry) -> dict:
+    """Settings the vessel takes from its own dimensions: a mesh hull's length, beam and depth;
+    on a hull of other length, beam or depth than the paper's barge, the default thrusters
+    and crane base moved in proportion to its length and beam (the crane base 6 cm above the
+    deck, as on the barge), the thrust and its rate in proportion to the displacement to the
+    power 2/3."""
+    update = {"length_m": geom.length, "beam_m": geom.beam, "depth_m": geom.depth}
+    L0, B0, D0, m0 = PAPER_BARGE  # a mesh of the barge in single precision (STL) is it
+    if np.allclose((geom.length, geom.beam, geom.depth), (L0, B0, D0), rtol=1e-6, atol=0.0):
+        return update
+    sx, sy = geom.length / L0, geom.beam / B0
+    force = (spec.mass_kg / m0) ** (2.0 / 3.0)
+    if "thrusters" not in spec.model_fields_set:
+        update["thrusters"] = [t.model_copy(update={
+            "x_m": t.x_m * sx, "y_m": t.y_m * sy, "max_thrust_N": t.max_thrust_N * force,
+            "rate_N_s": t.rate_N_s * force}) for t in spec.thrusters]
+    if "named_points" not in spec.model_fields_set:
+        x, y, _ = spec.named_points["crane_base"]
+        update["named_points"] = {"crane_base": [x * sx, y * sy,
+                                                 geom.depth - geom.draft + 0.06]}
+    return update
+
+
 MAX_PANELS = 20000
 """The most panels a hull mesh may have (the shipped barge has about 1000 at 1 m)."""
 
 
-def _check_extent(spec) -> None:
+def _check_extent(spec, mesh_hull: bool = False, points: bool = True) -> None:
     """Points of the vessel frame lie on or in the hull: within its length and beam, between
     the keel and a hull length above the waterline (a 10 km offset is a typing error, not a
-    vessel); the radii of gyration within the hull's length; a mesh of bounded size."""
+    vessel); the radii of gyration within the hull's length; a mesh of bounded size (only
+    that where not ``points``: before the defaults that follow the hull are known)."""
     L, B, D = spec.length_m, spec.beam_m, spec.depth_m
+    panels = 2.0 * (L * B + L * D + B * D) / spec.panel_size_m**2
+    if not mesh_hull and (panels > MAX_PANELS or spec.panel_size_m > min(B, D) / 2):
+        raise InputError(f"vessel.panel_size_m = {spec.panel_size_m:g}: must be at most half "
+                         f"the smaller of beam and depth ({min(B, D) / 2:g} m) and give at "
+                         f"most {MAX_PANELS} panels (this gives {panels:.0f})")
+    if not points:
+        return
     low, high = np.array([-L / 2, -B / 2, -D]), np.array([L / 2, B / 2, L])
 
     def check(key: str, point) -> None:
@@ -120,19 +173,23 @@ def _check_extent(spec) -> None:
     if spec.radii_of_gyration_m is not None and max(spec.radii_of_gyration_m) > L:
         raise InputError(f"vessel.radii_of_gyration_m = {list(spec.radii_of_gyration_m)}: "
                          f"each must be at most the hull's length {L:g} m")
-    panels = 2.0 * (L * B + L * D + B * D) / spec.panel_size_m**2
-    if panels > MAX_PANELS or spec.panel_size_m > min(B, D) / 2:
-        raise InputError(f"vessel.panel_size_m = {spec.panel_size_m:g}: must be at most half "
-                         f"the smaller of beam and depth ({min(B, D) / 2:g} m) and give at "
-                         f"most {MAX_PANELS} panels (this gives {panels:.0f})")
 
 
 def vessel_data(spec, rho: float = 1025.0, g: float = 9.81, water_depth: float = math.inf,
                 load_database: bool = True, base_dir: Path | None = None) -> VesselData:
-    """Assemble the vessel of a :class:`~seamujoco.scenario.schema.VesselSettings`."""
-    _check_extent(spec)
-    geom = _geometry(spec, rho)
-    mesh = hull_mesh(geom, spec.panel_size_m)
+    """Assemble the vessel of a :class:`~seamujoco.scenario.schema.VesselSettings`; its
+    ``settings`` are the spec with what the hull's dimensions decide filled in
+    (``_sized_defaults``)."""
+    if spec.hull == "mesh":
+        geom, mesh = _mesh_hull(spec, rho)
+        spec = spec.model_copy(update=_sized_defaults(spec, geom))
+        _check_extent(spec, mesh_hull=True)
+    else:
+        _check_extent(spec, points=False)
+        geom = _geometry(spec, rho)
+        spec = spec.model_copy(update=_sized_defaults(spec, geom))
+        _check_extent(spec)
+        mesh = hull_mesh(geom, spec.panel_size_m)
     hs0 = hydrostatics(mesh, spec.mass_kg, np.zeros(3), rho, g)
     cog = (np.array(spec.centre_of_gravity_m, float) if spec.centre_of_gravity_m is not None
            else np.array([hs0.centre_of_buoyancy[0], 0.0, 0.0]))
@@ -210,7 +267,7 @@ def check_database(db: HydroDatabase, data: VesselData, rho: float, water_depth:
         return value if isinstance(value, str) else f"{float(value):.6g}"
 
     want = data.geometry_attrs()
-    for key in GEOMETRY_KEYS:
+    for key in want:
         have = db.attrs.get(key)
         if have is None:
             raise InputError(f"vessel.database = {str(path)!r}: lacks attribute {key}")

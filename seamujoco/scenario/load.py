@@ -109,13 +109,22 @@ def read_scenario_toml(path: Path, chain: tuple[Path, ...] = (),
 
 
 def _anchor_part_files(data: dict, folder: Path) -> None:
-    """A payload part's mesh ``file`` is relative to the scenario file that names it: made
-    absolute here, so that an including file, a run's scenario.json and a render find it."""
-    parts = data.get("payload", {}).get("parts") if isinstance(data.get("payload"), dict) else None
+    """The files a scenario names (a payload part's mesh ``file``, the vessel's ``mesh_file``
+    and ``database``) are relative to the scenario file that names them: made absolute here,
+    so that an including file, a run's scenario.json and a render find them."""
+
+    def anchor(table: dict, key: str) -> None:
+        if isinstance(table.get(key), str) and not Path(table[key]).is_absolute():
+            table[key] = str((folder / table[key]).resolve())
+
+    payload, vessel = data.get("payload"), data.get("vessel")
+    parts = payload.get("parts") if isinstance(payload, dict) else None
     for part in parts if isinstance(parts, list) else []:
-        if isinstance(part, dict) and isinstance(part.get("file"), str):
-            if not Path(part["file"]).is_absolute():
-                part["file"] = str((folder / part["file"]).resolve())
+        if isinstance(part, dict):
+            anchor(part, "file")
+    if isinstance(vessel, dict):
+        anchor(vessel, "mesh_file")
+        anchor(vessel, "database")
 
 
 def effective_scenario_lines(path: str | Path) -> list[str]:

@@ -321,7 +321,13 @@ class VesselSettings(_Settings):
     waterline; ``centre_of_gravity_m`` and ``named_points`` are given in it.
     """
 
-    hull: Literal["box", "ship"] = "box"
+    hull: Literal["box", "ship", "mesh"] = "box"
+    """"box" (the paper's barge), "ship" (a lofted ship shape) or "mesh" (``mesh_file``)."""
+    mesh_file: Annotated[str, Field(min_length=1, max_length=4096)] | None = None
+    """For hull "mesh": a closed hull up to its deck in the vessel's axes, metres, any origin
+    (STL, OBJ, PLY, OFF; GDF, Nemoh .dat, HST, PNL), relative to the scenario file; it floats
+    at the draft its mass gives (seamujoco.hydro.hull_file), and its length, beam and depth
+    are the mesh's."""
     length_m: Range(1.0, 1000.0) = 36.25
     beam_m: Range(0.5, 200.0) = 9.6
     depth_m: Range(0.2, 100.0) = 2.7
@@ -348,10 +354,13 @@ class VesselSettings(_Settings):
     current: FlowLoadSettings = FlowLoadSettings(cx=1.0, cy=1.0, cn=0.05)
     named_points: Annotated[dict[Annotated[str, Field(min_length=1, max_length=100)], Vector3],
                             Field(max_length=1000)] = {"crane_base": [5.5, -4.5, 1.15]}
-    """Points of the vessel frame the models attach to; default: the paper's crane base."""
+    """Points of the vessel frame the models attach to; default: the paper's crane base (on a
+    hull of other dimensions in proportion to its length and beam, 6 cm above its deck)."""
     thrusters: Annotated[list[ThrusterSettings], Field(max_length=100)] = DEFAULT_THRUSTERS
     """Default: two azimuths aft (150 kN) and two bow tunnels (80 kN): a choice for the
-    paper's barge, which the paper does not give."""
+    paper's barge, which the paper does not give; on a hull of other dimensions placed in
+    proportion to its length and beam, their thrust in proportion to its displacement to the
+    power 2/3 (the areas the wind, current and drift act on; seamujoco.hydro.vessel)."""
     initial_position_m: Annotated[list[Range(-1.0e6, 1.0e6)],
                                   Field(min_length=2, max_length=2)] = [0.0, 0.0]
     initial_heading_rad: Degrees = Field(0.0, alias="initial_heading_deg")
@@ -368,6 +377,14 @@ class VesselSettings(_Settings):
 
     @model_validator(mode="after")
     def _shape(self) -> VesselSettings:
+        if (self.hull == "mesh") != (self.mesh_file is not None):
+            raise ValueError("mesh_file: needed for hull 'mesh', and only for it")
+        if self.hull == "mesh":
+            for key in ("length_m", "beam_m", "depth_m", "bilge_radius_m", "bow_rake_fraction",
+                        "bow_rake_height_m"):
+                if key in self.model_fields_set:
+                    raise ValueError(f"{key}: a mesh hull's dimensions are its mesh's")
+            return self
         if self.hull == "box":
             for key in ("bilge_radius_m", "bow_rake_fraction", "bow_rake_height_m"):
                 if getattr(self, key):
