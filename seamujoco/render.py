@@ -206,7 +206,7 @@ class Scene:
         m.tendon_width[:] = 0.04
         m.tendon_rgba[:] = [0.9, 0.5, 0.1, 1.0]
         for body, colour in (("vessel", HULL), ("crane_slew", CRANE), ("crane_boom", CRANE),
-                             ("hook", HOOK)):
+                             ("crane_jib", CRANE), ("hook", HOOK), ("spreader", HOOK)):
             b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, body)
             if b >= 0:
                 m.geom_rgba[m.body_geomadr[b]:m.body_geomadr[b] + m.body_geomnum[b]] = colour

@@ -36,14 +36,18 @@ class LiftOperator:
         self.pending = [(e, None if e.when is None else parse_condition(e.when))
                         for e in sc.schedule]
         self.speed_command = 0.0
-        self.slew_command, self.luff_command = sc.crane.slew_rad, sc.crane.luff_rad
+        w = sc.crane
+        # the servos' targets by joint: slew, luff and a knuckle-boom crane's knuckle
+        joints = ("slew", "luff", "knuckle") if w.jib_length_m is not None else ("slew", "luff")
+        self.commands = dict(zip(joints, (w.slew_rad, w.luff_rad, w.knuckle_rad), strict=False))
+        self.rates = dict(zip(joints, (w.slew_rate_rad_s, w.luff_rate_rad_s,
+                                       w.knuckle_rate_rad_s), strict=False))
         m = sim.model
         self.servo = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{j}_servo")
-                      for j in ("slew", "luff")]
+                      for j in joints]
         self.max_length = sc.winch_max_length()
         self.acceleration, self.min_length = sc.winch.acceleration_m_s2, sc.winch.min_length_m
         sim.wire_limits = (self.min_length, self.max_length)  # the plant stops before them
-        self.slew_rate, self.luff_rate = sc.crane.slew_rate_rad_s, sc.crane.luff_rate_rad_s
         self.stop = False
         self.servo_moving = True  # until both servo targets are reached; an event restarts it
         self.compensator = None
@@ -78,13 +82,12 @@ class LiftOperator:
         d = self.sim.data
         if event.action == "winch":
             self.speed_command = event.speed_m_s
-        elif event.action == "slew":
-            self.slew_command = event.angle_rad
-        elif event.action == "luff":
-            self.luff_command = event.angle_rad
+        elif event.action in self.commands:  # slew, luff, knuckle
+            self.commands[event.action] = event.angle_rad
         elif event.action == "hold":
             self.speed_command = 0.0
-            self.slew_command, self.luff_command = (float(d.ctrl[i]) for i in self.servo)
+            for joint, actuator in zip(self.commands, self.servo, strict=True):
+                self.commands[joint] = float(d.ctrl[actuator])
         elif event.action == "release":  # the line let go: it pulls no more
             lift_loads = self.sim.lift
             lift_loads.tuggers.ea[lift_loads.parameters.tugger_names.index(event.tugger)] = 0.0
@@ -175,8 +178,8 @@ class LiftOperator:
         # crane: servo targets at the slewing and luffing rates
         if self.servo_moving:
             self.servo_moving = False
-            for actuator, target, rate in ((self.servo[0], self.slew_command, self.slew_rate),
-                                           (self.servo[1], self.luff_command, self.luff_rate)):
+            for actuator, joint in zip(self.servo, self.commands, strict=True):
+                target, rate = self.commands[joint], self.rates[joint]
                 now = d.ctrl[actuator]
                 if now != target:
                     d.ctrl[actuator] = now + min(max(target - now, -rate * dt), rate * dt)

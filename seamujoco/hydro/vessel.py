@@ -115,15 +115,15 @@ def _mesh_hull(spec, rho: float) -> tuple[HullGeometry, trimesh.Trimesh]:
 
 PAPER_BARGE = (36.25, 9.6, 2.7, 574_000.0)
 """Length, beam, depth (m) and mass (kg) of the paper's barge, which the default thrusters
-and crane base are drawn for."""
+are drawn for."""
 
 
 def _sized_defaults(spec, geom: HullGeometry) -> dict:
     """Settings the vessel takes from its own dimensions: a mesh hull's length, beam and depth;
     on a hull of other length, beam or depth than the paper's barge, the default thrusters
-    and crane base moved in proportion to its length and beam (the crane base 6 cm above the
-    deck, as on the barge), the thrust and its rate in proportion to the displacement to the
-    power 2/3."""
+    moved in proportion to its length and beam, their thrust and its rate in proportion to
+    the displacement to the power 2/3. (The radii of gyration's default is in proportion to
+    the hull already; the named points are the user's.)"""
     update = {"length_m": geom.length, "beam_m": geom.beam, "depth_m": geom.depth}
     L0, B0, D0, m0 = PAPER_BARGE  # a mesh of the barge in single precision (STL) is it
     if np.allclose((geom.length, geom.beam, geom.depth), (L0, B0, D0), rtol=1e-6, atol=0.0):
@@ -134,10 +134,6 @@ def _sized_defaults(spec, geom: HullGeometry) -> dict:
         update["thrusters"] = [t.model_copy(update={
             "x_m": t.x_m * sx, "y_m": t.y_m * sy, "max_thrust_N": t.max_thrust_N * force,
             "rate_N_s": t.rate_N_s * force}) for t in spec.thrusters]
-    if "named_points" not in spec.model_fields_set:
-        x, y, _ = spec.named_points["crane_base"]
-        update["named_points"] = {"crane_base": [x * sx, y * sy,
-                                                 geom.depth - geom.draft + 0.06]}
     return update
 
 

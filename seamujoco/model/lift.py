@@ -100,6 +100,11 @@ class LiftParameters:
     crane_base: tuple = (5.5, -4.5, 1.15)
     crane_height: float = 8.0
     boom_length: float = 5.0
+    pedestal_mass: float = 8000.0
+    boom_mass: float = 3000.0
+    jib_length: float = 0.0  # a knuckle-boom crane's jib at the boom's tip; 0: none
+    jib_mass: float = 0.0
+    knuckle: float = 0.0  # the jib's angle to the boom, rad, positive up
     wire_length: float = 15.0
     segments: int = 10
     axial_segments: int = 0
@@ -129,7 +134,13 @@ class LiftParameters:
     rigging: tuple | None = None  # slings ((x, y, z) pad-eye, length m, EA N); None: four
     deck_origin: tuple | None = None  # the payload's origin on the deck (vessel frame), level
     tuggers: tuple = ()  # lines ((vessel point), (pad-eye), tension N, speed m/s, EA N)
+    spreader: tuple | None = None  # a spreader bar: (length m, mass kg, upper sling m, EA N)
     tugger_names: tuple = ()
+
+    @property
+    def crane_joints(self) -> tuple[str, ...]:
+        """The crane's servo-held joints: slew, luff and, on a knuckle-boom crane, knuckle."""
+        return ("slew", "luff", "knuckle") if self.jib_length > 0 else ("slew", "luff")
 
     @property
     def payload_bounds(self) -> tuple[np.ndarray, np.ndarray]:
@@ -152,10 +163,30 @@ class LiftParameters:
         if self.rigging is None:
             return np.array([*eyes[:, :2].mean(axis=0), eyes[:, 2].max() + self.sling_drop])
         cog = np.array(self.payload_cog, float)
-        reach = np.hypot(*(eyes[:, :2] - cog[:2]).T)
+        tops = cog[:2] + (self.spreader_end_offsets()[:, :2] if self.spreader else 0.0)
+        reach = np.hypot(*(eyes[:, :2] - tops).T)
         lengths = self.sling_lengths
         drop = np.sqrt(np.maximum(lengths**2 - reach**2, 0.0)) + eyes[:, 2]
-        return np.array([cog[0], cog[1], float(drop.min())])
+        above = self.spreader_drop if self.spreader else 0.0
+        return np.array([cog[0], cog[1], float(drop.min()) + above])
+
+    @property
+    def spreader_ends(self) -> np.ndarray:
+        """Each sling's end at the spreader (n,) (0: its -x end, 1: its +x end): the end on
+        its pad-eye's side of the centre of gravity along the payload's x."""
+        return (self.pad_eye_points[:, 0] >= self.payload_cog[0]).astype(int)
+
+    @property
+    def spreader_drop(self) -> float:
+        """Height (m) of the hook above the spreader with its upper slings just taut."""
+        length, _, upper, _ = self.spreader
+        return math.sqrt(upper**2 - (length / 2) ** 2)
+
+    def spreader_end_offsets(self) -> np.ndarray:
+        """Each sling's top (n, 3) on a level spreader, from the spreader's middle (its
+        length along x)."""
+        half = self.spreader[0] / 2
+        return np.array([[-half if end == 0 else half, 0.0, 0.0] for end in self.spreader_ends])
 
     @property
     def sling_count(self) -> int:
@@ -197,8 +228,10 @@ class LiftParameters:
 
     @property
     def hanging_mass(self) -> float:
-        """What hangs from the crane tip at the start (kg): payload, hook and wire."""
-        return self.payload_mass + self.hook_mass + self.wire_mass_per_length * self.wire_length
+        """What hangs from the crane tip at the start (kg): payload, spreader, hook and wire."""
+        spreader = self.spreader[1] if self.spreader else 0.0
+        return (self.payload_mass + spreader + self.hook_mass
+                + self.wire_mass_per_length * self.wire_length)
 
     @property
     def wire_metallic_area(self) -> float:
@@ -244,12 +277,20 @@ class LiftParameters:
     def slings_vertical_stiffness(self) -> float:
         """Vertical stiffness (N/m) of the slings together at their angle a from the
         vertical: n k_s cos^2 a, cos a = drop / L_s (the rigging's: the sum of its slings'
-        EA / L cos^2 a, a from the hook over the pad-eyes' middle)."""
+        EA / L cos^2 a, a from the hook over the pad-eyes' middle; under a spreader from its
+        ends, in series with its two upper slings')."""
         if self.rigging is not None:
             eyes, lengths = self.pad_eye_points, self.sling_lengths
-            reach = np.hypot(*(eyes[:, :2] - eyes[:, :2].mean(axis=0)).T)
+            tops = eyes[:, :2].mean(axis=0) + (self.spreader_end_offsets()[:, :2]
+                                               if self.spreader else 0.0)
+            reach = np.hypot(*(eyes[:, :2] - tops).T)
             cos_a = np.sqrt(np.maximum(lengths**2 - reach**2, 1e-6 * lengths**2)) / lengths
-            return float(np.sum(self.sling_eas / lengths * cos_a**2))
+            lower = float(np.sum(self.sling_eas / lengths * cos_a**2))
+            if not self.spreader:
+                return lower
+            _, _, upper, ea = self.spreader
+            vertical = 2.0 * ea / upper * (self.spreader_drop / upper) ** 2
+            return 1.0 / (1.0 / lower + 1.0 / vertical)
         cos_a = self.sling_drop / self.sling_length
         return SLINGS * self.sling_stiffness * cos_a**2
 
@@ -300,6 +341,7 @@ class LiftHandles:
     payload_dof: int
     slings: tuple
     sling_sensors: tuple
+    spreader_sensors: tuple  # the spreader bar's two upper slings'; () without one
     wire_ids: np.ndarray  # wire_bodies as an int64 array, for the compiled kernels
     slide_joints: np.ndarray  # (n,) the elastic segments' slide joints, top first
     slide_dofs: np.ndarray  # (n,) their dofs
@@ -321,16 +363,26 @@ def add_lift(spec: mujoco.MjSpec, parent, p: LiftParameters) -> None:
     slew = parent.add_body(name="crane_slew", pos=list(p.crane_base))
     slew.add_joint(name="slew", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1], armature=1e5,
                    damping=1e5)
+    # column, boom and jib: rods of their masses (MuJoCo gives each its capsule's inertia)
     slew.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[0, 0, 0, 0, 0, p.crane_height],
-                  size=[0.3, 0, 0], mass=8000.0, contype=0, conaffinity=0)
+                  size=[0.3, 0, 0], mass=p.pedestal_mass, contype=0, conaffinity=0)
     boom = slew.add_body(name="crane_boom", pos=[0, 0, p.crane_height])
     boom.add_joint(name="luff", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, -1, 0],
                    armature=1e5, damping=1e5)
     boom.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[0, 0, 0, p.boom_length, 0, 0],
-                  size=[0.2, 0, 0], mass=3000.0, contype=0, conaffinity=0)
-    boom.add_site(name="crane_tip", pos=[p.boom_length, 0, 0], size=[0.1, 0.1, 0.1])
-    for name, joint in (("slew", "slew"), ("luff", "luff")):
-        act = spec.add_actuator(name=f"{name}_servo", target=joint,
+                  size=[0.2, 0, 0], mass=p.boom_mass, contype=0, conaffinity=0)
+    tip_body, tip = boom, [p.boom_length, 0, 0]
+    if p.jib_length > 0:
+        tip_body = boom.add_body(name="crane_jib", pos=tip)
+        tip_body.add_joint(name="knuckle", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, -1, 0],
+                           armature=1e5, damping=1e5)
+        tip_body.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+                          fromto=[0, 0, 0, p.jib_length, 0, 0], size=[0.15, 0, 0],
+                          mass=p.jib_mass, contype=0, conaffinity=0)
+        tip = [p.jib_length, 0, 0]
+    tip_body.add_site(name="crane_tip", pos=tip, size=[0.1, 0.1, 0.1])
+    for joint in p.crane_joints:
+        act = spec.add_actuator(name=f"{joint}_servo", target=joint,
                                 trntype=mujoco.mjtTrn.mjTRN_JOINT)
         # stiff servos: with kp = 1e8 N m/rad the luff servo alone gave the 5 m boom tip a
         # vertical stiffness kp / l^2 = 4e6 N/m, as soft as the wire, and lengthened the bounce
@@ -341,7 +393,7 @@ def add_lift(spec: mujoco.MjSpec, parent, p: LiftParameters) -> None:
     seg = p.wire_length / p.segments
     mass = p.wire_mass_per_length * seg
     slides = wire.slide_links(p.segments, p.elastic_segments(spec.option.timestep))
-    body, top = boom, [p.boom_length, 0, 0]
+    body, top = tip_body, tip
     if p.compensator is not None:
         c = p.compensator
         body = boom.add_body(name="compensator", pos=top)
@@ -397,11 +449,31 @@ def add_lift(spec: mujoco.MjSpec, parent, p: LiftParameters) -> None:
                             p.payload_mass * (a * a + b * b) / 12])
     payload.explicitinertial = True
     payload.simple = 0
+    tops = ["hook_point"] * p.sling_count
+    if p.spreader:
+        # a rigid beam on its own free joint, hung from the hook by two upper slings; it
+        # collides with nothing and takes no hydrodynamic load (it stays above the water)
+        length, mass, upper, _ = p.spreader
+        bar = spec.worldbody.add_body(name="spreader")
+        bar.add_freejoint(name="spreader_free")
+        bar.add_geom(name="spreader_beam", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+                     fromto=[-length / 2, 0, 0, length / 2, 0, 0], size=[0.12, 0, 0],
+                     mass=mass, contype=0, conaffinity=0)
+        for end, x in enumerate((-length / 2, length / 2)):
+            bar.add_site(name=f"spreader_end_{end}", pos=[x, 0, 0], size=[0.03, 0.03, 0.03])
+            tendon = spec.add_tendon(name=f"spreader_sling_{end}", limited=True,
+                                     range=[0.0, float(upper)])
+            tendon.wrap_site("hook_point")
+            tendon.wrap_site(f"spreader_end_{end}")
+            spec.add_sensor(name=f"spreader_tension_{end}",
+                            type=mujoco.mjtSensor.mjSENS_TENDONLIMITFRC,
+                            objtype=mujoco.mjtObj.mjOBJ_TENDON, objname=f"spreader_sling_{end}")
+        tops = [f"spreader_end_{end}" for end in p.spreader_ends]
     for i, (eye, length) in enumerate(zip(p.pad_eye_points, p.sling_lengths, strict=True)):
         payload.add_site(name=f"corner_{i}", pos=list(eye), size=[0.03, 0.03, 0.03])
         # the limit's solref / solimp make it the sling's EA (set_sling_compliance)
         tendon = spec.add_tendon(name=f"sling_{i}", limited=True, range=[0.0, float(length)])
-        tendon.wrap_site("hook_point")
+        tendon.wrap_site(tops[i])
         tendon.wrap_site(f"corner_{i}")
         spec.add_sensor(name=f"sling_tension_{i}", type=mujoco.mjtSensor.mjSENS_TENDONLIMITFRC,
                         objtype=mujoco.mjtObj.mjOBJ_TENDON, objname=f"sling_{i}")
@@ -451,10 +523,14 @@ def set_sling_compliance(model: mujoco.MjModel, p: LiftParameters) -> None:
     dt = model.opt.timestep
     count = len(resolve_slides(model))
     theta = wire.implicitness(p.hook_stiffness_ratio(p.wire_length, count, dt))
-    for i, (length, ea) in enumerate(zip(p.sling_lengths, p.sling_eas, strict=True)):
+    ropes = [(f"sling_{i}", length, ea)
+             for i, (length, ea) in enumerate(zip(p.sling_lengths, p.sling_eas, strict=True))]
+    if p.spreader:
+        ropes += [(f"spreader_sling_{end}", p.spreader[2], p.spreader[3]) for end in (0, 1)]
+    for name, length, ea in ropes:
         k = ea / length
         implicit = max(p.damping_beta(p.wire_length) * k, theta * dt * k)
-        tendon = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TENDON, f"sling_{i}")
+        tendon = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TENDON, name)
         wire.limit_parameters(k, implicit, float(model.tendon_invweight0[tendon]), dt,
                               model.tendon_solref_lim[tendon], model.tendon_solimp_lim[tendon])
 
@@ -540,8 +616,8 @@ class RiggingStatics:
     """The payload on the rigging's slings as statics hangs it: the pose (position, rotation)
     where the slings' tensions T_i = k_i max(|h - e_i| - L_i, 0) along them carry ``hanging``
     (N, down at the centre of gravity) with no moment about it, h the hook point, e_i the
-    pad-eyes; solved by least squares from the payload level under the hook, its heading
-    kept. k_i starts as
+    pad-eyes (their tops at ``anchors`` from it: a spreader's ends); solved by least squares
+    from the payload level under the hook, its heading kept. k_i starts as
     EA_i / L_i and is then each sling's force over its stretch as MuJoCo gives them (its soft
     limits are nearly, not exactly, linear), as _EqualSlings corrects its stretch."""
 
@@ -553,6 +629,7 @@ class RiggingStatics:
         self.pose = None  # the last solution: offset of the origin from the hook, rotation
         self.tensions = np.zeros(len(self.lengths))
         self.stretches = np.zeros(len(self.lengths))
+        self.anchors = np.zeros((len(self.lengths), 3))  # each sling's top from the hook
 
     def _residual(self, x, hook):
         """x: the origin from the hook (3) and the rotation vector's level components (2):
@@ -562,7 +639,7 @@ class RiggingStatics:
 
         rot = Rotation.from_rotvec([x[3], x[4], 0.0]).as_matrix()
         eyes = hook + x[:3] + self.eyes @ rot.T
-        along = hook - eyes
+        along = hook + self.anchors - eyes
         span = np.linalg.norm(along, axis=1)
         tension = self.stiffness * np.maximum(span - self.lengths, 0.0)
         pulls = (tension / span)[:, None] * along
@@ -577,8 +654,15 @@ class RiggingStatics:
         from scipy.optimize import least_squares
         from scipy.spatial.transform import Rotation
 
-        if self.pose is None:  # level, the centre of gravity under the hook, all just taut
-            self.pose = np.array([*(-self.p.taut_hook_point), 0.0, 0.0])
+        if self.pose is None:
+            # level, the centre of gravity under the hook, low enough that every sling is
+            # taut (a slack one has no gradient for the solver to follow)
+            origin = -self.cog
+            reach = np.hypot(*(self.anchors[:, :2] - origin[:2] - self.eyes[:, :2]).T)
+            drop = np.sqrt(np.maximum(self.lengths**2 - reach**2, 0.0))
+            origin[2] = float(np.min(self.anchors[:, 2] - drop - self.eyes[:, 2]))
+            origin[2] -= 1e-3 * float(self.lengths.max())
+            self.pose = np.array([*origin, 0.0, 0.0])
         solution = least_squares(lambda x: self._residual(x, hook)[0], self.pose, xtol=1e-14,
                                  ftol=1e-14, gtol=1e-14, method="lm")
         self.pose = solution.x
@@ -598,12 +682,66 @@ class RiggingStatics:
         return error
 
 
+class _SpreaderHang:
+    """The payload on the slings from a level spreader bar, the bar under the hook on its
+    two upper slings stretched until their mean force carries the payload's and the bar's
+    weight at their angle (as _EqualSlings stretches its slings); the payload under the
+    bar's ends as RiggingStatics hangs it. A payload whose slings pull the bar unevenly
+    starts with the bar level all the same, and the bar finds its tilt in the first steps."""
+
+    def __init__(self, p: LiftParameters, hanging: float, data: mujoco.MjData,
+                 qpos: int, g: float) -> None:
+        self.lower = RiggingStatics(p, hanging)
+        self.data, self.qpos = data, qpos
+        self.offsets = p.spreader_end_offsets()
+        length, mass, self.upper, ea = p.spreader
+        self.half = length / 2
+        self.carry = hanging + mass * g
+        # each upper sling's tension over its stiffness EA / L
+        self.stretch = self.carry * self.upper / (2.0 * p.spreader_drop) * self.upper / ea
+        self.target = 0.0
+
+    def place(self, qpos: np.ndarray, hook: np.ndarray) -> None:
+        taut = self.upper + self.stretch
+        drop = math.sqrt(taut**2 - self.half**2)
+        self.data.qpos[self.qpos:self.qpos + 3] = hook - [0.0, 0.0, drop]
+        self.data.qpos[self.qpos + 3:self.qpos + 7] = [1.0, 0.0, 0.0, 0.0]
+        self.lower.anchors = self.offsets - [0.0, 0.0, drop]
+        self.lower.place(qpos, hook)
+        self.target = self.carry * taut / (2.0 * drop)
+
+    def correct(self, forces: np.ndarray) -> float:
+        """forces: the slings' and then the two upper slings'."""
+        error = self.lower.correct(forces[:-2])
+        if self.target <= 0.0:
+            return error
+        force = float(np.mean(forces[-2:]))
+        self.stretch *= self.target / max(force, 1e-9 * self.target)
+        return max(error, abs(force - self.target) / self.target)
+
+
+def hang_plumb(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+    """Turn the wire's top ball joint so that the wire hangs world-vertical from a tilted tip
+    (a luffed boom, a knuckle's jib): the least rotation taking the link's axis to the world's
+    z seen from the tip's body; nothing where the tip's z is vertical already."""
+    swing = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "wire_swing")
+    parent = int(model.body_parentid[model.jnt_bodyid[swing]])
+    mujoco.mj_kinematics(model, data)
+    up = data.xmat[parent].reshape(3, 3)[2].copy()  # the world's z in the tip body's axes
+    if up[2] < 1.0 - 1e-12:
+        quat = np.zeros(4)
+        mujoco.mju_quatZ2Vec(quat, up)
+        adr = model.jnt_qposadr[swing]
+        data.qpos[adr:adr + 4] = quat
+
+
 def place_payload(model: mujoco.MjModel, data: mujoco.MjData, p: LiftParameters,
                   vertical_loads: np.ndarray | None = None) -> None:
     """Put the lift in static equilibrium on the vessel: the crane at its initial angles,
-    each servo deflected by the moment it carries; every elastic segment stretched and the
-    slings stretched until their forces are the weights they carry (payload, hook and the
-    links below, less the loads' upward forces); the payload at rest under the hook.
+    each servo deflected by the moment it carries, the wire plumb from the tip; every
+    elastic segment stretched and the slings stretched until their forces are the weights
+    they carry (payload, hook and the links below, less the loads' upward forces); the
+    payload at rest under the hook.
 
     The stretches start from the springs' k (the weight below over k); MuJoCo's soft limits
     give the force of a spring of exactly k only at their reference inertia (A0), so the
@@ -613,13 +751,14 @@ def place_payload(model: mujoco.MjModel, data: mujoco.MjData, p: LiftParameters,
     the loads' upward forces on each body (buoyancy: ``LiftLoads.settle``), taken off the
     weights; default none (in air)."""
     servos = []
-    for joint, angle in (("slew", p.slew), ("luff", p.luff)):
+    for joint, angle in zip(p.crane_joints, (p.slew, p.luff, p.knuckle), strict=False):
         jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, joint)
         act = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{joint}_servo")
         data.qpos[model.jnt_qposadr[jid]] = angle
         data.ctrl[act] = angle
         servos.append((int(model.jnt_qposadr[jid]), int(model.jnt_dofadr[jid]),
                        float(model.actuator_gainprm[act][0]), angle))
+    hang_plumb(model, data)
     set_sling_compliance(model, p)
     hook = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "hook")
     payload = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "payload")
@@ -634,12 +773,14 @@ def place_payload(model: mujoco.MjModel, data: mujoco.MjData, p: LiftParameters,
     links = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"wire_{i}")
              for i in range(p.segments)]
     stiffness = len(slides) * p.wire_ea / length
-    tensions = np.array([hanging + model.body_mass[hook] * g - up[hook] + sum(
+    bar = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "spreader")
+    spreader = model.body_mass[bar] * g if bar >= 0 else 0.0
+    tensions = np.array([hanging + spreader + model.body_mass[hook] * g - up[hook] + sum(
         model.body_mass[b] * g - up[b] for b in links[link:])
         for link in wire.slide_links(p.segments, len(slides))])
     handles = resolve(model, p)
     addresses, segment_sensors = handles.slide_qpos, handles.segment_sensors
-    sling_sensors = list(handles.sling_sensors)
+    sling_sensors = list(handles.sling_sensors) + list(handles.spreader_sensors)
     data.qpos[addresses] = tensions / stiffness
     q = model.jnt_qposadr[model.body_jntadr[payload]]
     if p.deck_origin is not None:  # on the deck: the slings carry nothing, the wire its own
@@ -648,6 +789,10 @@ def place_payload(model: mujoco.MjModel, data: mujoco.MjData, p: LiftParameters,
         hang = _OnDeck(p, data, vessel)
     elif p.rigging is None:
         hang = _EqualSlings(p, max(hanging, 0.0))
+    elif p.spreader:
+        bar = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "spreader")
+        hang = _SpreaderHang(p, max(hanging, 0.0), data,
+                             int(model.jnt_qposadr[model.body_jntadr[bar]]), g)
     else:
         hang = RiggingStatics(p, max(hanging, 0.0))
 
@@ -705,6 +850,9 @@ def resolve(model: mujoco.MjModel, p: LiftParameters) -> LiftHandles:
                      for i in range(p.sling_count)),
         sling_sensors=tuple(int(model.sensor_adr[mujoco.mj_name2id(
             model, mujoco.mjtObj.mjOBJ_SENSOR, f"sling_tension_{i}")]) for i in range(p.sling_count)),
+        spreader_sensors=tuple(int(model.sensor_adr[mujoco.mj_name2id(
+            model, mujoco.mjtObj.mjOBJ_SENSOR, f"spreader_tension_{end}")])
+            for end in ((0, 1) if p.spreader else ())),
         wire_ids=wire_ids, slide_joints=np.array(slides, dtype=np.int64), slide_dofs=dofs,
         slide_qpos=np.array([model.jnt_qposadr[j] for j in slides], dtype=np.int64),
         slide_inverse_weight=np.array(model.dof_invweight0[dofs], dtype=float),

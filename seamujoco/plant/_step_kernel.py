@@ -183,11 +183,13 @@ RECORD_COLUMNS = {
                 "exit_force_N", "contact_force_N"),
 }
 STROKE_COLUMN = "compensator_stroke_m"
+KNUCKLE_COLUMN = "knuckle_deg"  # a knuckle-boom crane's, after the stroke
 INTERIOR_COLUMNS = ("interior_level_m", "interior_flow_m3_s")  # a payload's open cylinders
 # record_kernel's addresses (at) and values
 (COG_SITE, VESSEL_QPOS, SLEW_QPOS, LUFF_QPOS, TIP_SITE, HOOK_BODY, WIRE_SENSOR, TOP_DOF,
- PAYLOAD_QPOS, PAYLOAD_DOF, STROKE_QPOS, INTERIOR, SLING_COUNT, SLING_SENSOR) = range(14)
-RECORD_ADDRESSES = SLING_SENSOR + MAX_SLINGS
+ PAYLOAD_QPOS, PAYLOAD_DOF, STROKE_QPOS, INTERIOR, KNUCKLE_QPOS, SLING_COUNT,
+ SLING_SENSOR) = range(15)
+RECORD_ADDRESSES = SLING_SENSOR + MAX_SLINGS + 2  # and a spreader bar's two upper slings
 (WIRE_LENGTH, PAYOUT_SPEED, WINCH_COMMAND, REFERENCE_TRAVEL, HOOK_START_Z, TOP_WEIGHT,
  CONTACT_FORCE) = range(7)
 _DEGREES = 180.0 / math.pi  # math.degrees' factor
@@ -198,16 +200,16 @@ def record_kernel(kinematics, model, data, row, qpos, qvel, qacc, sensordata, qf
                   site_xpos, xpos, lift_out, lift_at, at, values, added, tuggers):
     """A record's row after a step (RECORD_COLUMNS: the vessel's, the crane's and the
     payload's channels) into row, as seamujoco.runs.outputs.Recorder defines them: the sites
-    brought to the step's end first (mj_kinematics, at address ``kinematics``; after mj_step2
-    the derived positions are the step's start). at: RECORD_ADDRESSES addresses (sites,
-    qpos / dof / sensor addresses, body ids; STROKE_QPOS -1: no compensator; INTERIOR 1: the
-    interior columns; SLING_COUNT the slings, their sensors from SLING_SENSOR); values: the
-    wire length, payout speed, winch command, reference travel and hook start height (m,
-    m/s), the top links' weight and the payload's contact force (N); lift_at (14,) the
-    lift kernel's outputs in the payload's columns: depth, fraction, buoyancy, wave and drag
-    xyz, added mass (kg), slamming, exit, interior level and flow; added (6, 6) the payload's
-    added mass in its joint's axes (the added-mass force -A qacc); tuggers (n,) the tugger
-    lines' tensions."""
+    brought to the step's end first (mj_kinematics, at address ``kinematics``; after
+    mj_step2 the derived positions are the step's start). at: RECORD_ADDRESSES addresses
+    (sites, qpos / dof / sensor addresses, body ids; STROKE_QPOS -1: no compensator;
+    INTERIOR 1: the interior columns; KNUCKLE_QPOS -1: no knuckle; SLING_COUNT the slings,
+    their sensors from SLING_SENSOR); values: the wire length, payout speed, winch command,
+    reference travel and hook start height (m, m/s), the top links' weight and the payload's
+    contact force (N); lift_at (14,) the lift kernel's outputs in the payload's columns:
+    depth, fraction, buoyancy, wave and drag xyz, added mass (kg), slamming, exit, interior
+    level and flow; added (6, 6) the payload's added mass in its joint's axes (the
+    added-mass force -A qacc); tuggers (n,) the tugger lines' tensions."""
     _call(kinematics, model, data)
     q = at[VESSEL_QPOS]
     w, x, y, z = qpos[q + 3], qpos[q + 4], qpos[q + 5], qpos[q + 6]
@@ -238,6 +240,9 @@ def record_kernel(kinematics, model, data, row, qpos, qvel, qacc, sensordata, qf
     n = 20
     if at[STROKE_QPOS] >= 0:
         row[n] = qpos[at[STROKE_QPOS]]
+        n += 1
+    if at[KNUCKLE_QPOS] >= 0:
+        row[n] = qpos[at[KNUCKLE_QPOS]] * _DEGREES
         n += 1
     # the payload
     for i in range(at[SLING_COUNT]):

@@ -79,7 +79,9 @@ def lift_parameters(sc: Scenario) -> lift.LiftParameters:
     c, w, s, p = sc.cable, sc.crane, sc.slings, sc.payload
     params = lift.LiftParameters(
         crane_base=tuple(sc.vessel.named_points[w.base_point]), crane_height=w.height_m,
-        boom_length=w.boom_length_m, wire_length=c.length_m, segments=c.segments,
+        boom_length=w.boom_length_m, pedestal_mass=w.pedestal_mass_kg, boom_mass=w.boom_mass_kg,
+        jib_length=w.jib_length_m or 0.0, jib_mass=w.jib_mass_kg, knuckle=w.knuckle_rad,
+        wire_length=c.length_m, segments=c.segments,
         axial_segments=c.axial_segments, shortest_length=sc.shortest_wire_length(),
         wire_diameter=c.diameter_m, wire_fill_factor=c.fill_factor,
         wire_mass_per_length=c.mass_per_length_kg_m, wire_ea=c.ea_N,
@@ -94,6 +96,9 @@ def lift_parameters(sc: Scenario) -> lift.LiftParameters:
         tugger_names=tuple(t.name for t in sc.tuggers),
         rigging=None if sc.rigging is None else tuple(
             (tuple(p.pad_eyes[r.pad_eye]), r.length_m, r.ea_N) for r in sc.rigging.slings),
+        spreader=None if sc.rigging is None or sc.rigging.spreader is None else (
+            sc.rigging.spreader.length_m, sc.rigging.spreader.mass_kg,
+            sc.rigging.spreader.upper_sling_length_m, sc.rigging.spreader.upper_sling_ea_N),
         **_payload_parts(sc))
     if p.start == "deck":
         params = replace(params, deck_origin=_deck_origin(sc, params))
@@ -120,15 +125,16 @@ def _deck_origin(sc: Scenario, params: lift.LiftParameters) -> tuple:
     origin = deck - np.array([(low[0] + high[0]) / 2, (low[1] + high[1]) / 2, low[2]])
     hook = origin + params.taut_hook_point - np.array([0.0, 0.0, DECK_SLACK])
     w = sc.crane
-    reach = w.boom_length_m * math.cos(w.luff_rad)
+    reach, height = sc.crane_tip()
     base = sc.vessel.named_points[w.base_point]
     tip = np.array([base[0] + reach * math.cos(w.slew_rad), base[1] + reach * math.sin(w.slew_rad),
-                    sc.crane_tip_height()])
+                    height])
     off = float(np.hypot(*(tip[:2] - hook[:2])))
     if off > DECK_REACH:
         raise InputError(f"payload.deck_point: the crane's tip is {off:.2f} m from over the hook "
                          f"at ({hook[0]:.2f}, {hook[1]:.2f}) m; slew or luff the crane over it "
-                         "(crane.slew_deg, crane.luff_deg) or move the deck point")
+                         "(crane.slew_deg, crane.luff_deg, crane.knuckle_deg) or move the deck "
+                         "point")
     length = tip[2] - hook[2]
     if abs(length - sc.cable.length_m) > 0.01:
         raise InputError(f"cable.length_m: {sc.cable.length_m:g} m; with the payload on "

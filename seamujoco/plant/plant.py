@@ -266,6 +266,10 @@ class Plant(SteppedModel):
                                      velocity, 0)
             dof = self.lift.handles.payload_dof
             d.qvel[dof:dof + 3] = velocity[3:]
+            bar = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "spreader")
+            if bar >= 0:  # the spreader bar with the hook, as the payload
+                adr = m.jnt_dofadr[m.body_jntadr[bar]]
+                d.qvel[adr:adr + 3] = velocity[3:]
         if on_deck:  # the payload moving with the deck it rests on
             dof, payload = self.lift.handles.payload_dof, self.lift.handles.payload
             mujoco.mj_forward(m, d)

@@ -41,6 +41,8 @@ class Recorder:
     RECORD_COLUMNS, with the time first)."""
 
     def __init__(self, sim, operator) -> None:
+        import mujoco
+
         from seamujoco.hydro._lift_kernel import OUTPUT_INDEX
         from seamujoco.plant import _step_kernel as stepping
 
@@ -50,10 +52,15 @@ class Recorder:
         columns = dict(stepping.RECORD_COLUMNS)
         slings = len(h.sling_sensors)  # the payload's columns begin with one a sling
         columns["payload"] = (*(f"sling_{i + 1}_tension_N" for i in range(slings)),
+                              *(f"spreader_sling_{k + 1}_tension_N"
+                                for k in range(len(h.spreader_sensors))),
                               *columns["payload"][4:])
         stroke = ld.compensator.stroke_qpos if ld.compensator is not None else -1
         if stroke >= 0:
             columns["crane"] = (*columns["crane"], stepping.STROKE_COLUMN)
+        knuckle = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "knuckle")
+        if knuckle >= 0:
+            columns["crane"] = (*columns["crane"], stepping.KNUCKLE_COLUMN)
         interior = bool((ld.parts.interior[:, 0] > 0.0).any())
         if interior:
             columns["payload"] = (*columns["payload"], *stepping.INTERIOR_COLUMNS)
@@ -73,11 +80,13 @@ class Recorder:
         at[stepping.COG_SITE] = sim.handles.sites["vessel_cog"]
         at[stepping.VESSEL_QPOS] = sim.handles.qpos
         at[[stepping.SLEW_QPOS, stepping.LUFF_QPOS]] = [m.jnt_qposadr[m.actuator_trnid[i, 0]]
-                                                         for i in operator.servo]
+                                                         for i in operator.servo[:2]]
+        at[stepping.KNUCKLE_QPOS] = m.jnt_qposadr[knuckle] if knuckle >= 0 else -1
         at[stepping.TIP_SITE], at[stepping.HOOK_BODY] = h.tip_site, h.hook
         at[stepping.WIRE_SENSOR], at[stepping.TOP_DOF] = h.segment_sensors[0], h.slide_dofs[0]
-        at[stepping.SLING_COUNT] = slings
-        at[stepping.SLING_SENSOR:stepping.SLING_SENSOR + slings] = h.sling_sensors
+        ropes = (*h.sling_sensors, *h.spreader_sensors)  # the columns' order
+        at[stepping.SLING_COUNT] = len(ropes)
+        at[stepping.SLING_SENSOR:stepping.SLING_SENSOR + len(ropes)] = ropes
         at[stepping.PAYLOAD_QPOS] = m.jnt_qposadr[m.body_jntadr[h.payload]]
         at[stepping.PAYLOAD_DOF] = h.payload_dof
         at[stepping.STROKE_QPOS] = stroke

@@ -354,8 +354,7 @@ class VesselSettings(_Settings):
     current: FlowLoadSettings = FlowLoadSettings(cx=1.0, cy=1.0, cn=0.05)
     named_points: Annotated[dict[Annotated[str, Field(min_length=1, max_length=100)], Vector3],
                             Field(max_length=1000)] = {"crane_base": [5.5, -4.5, 1.15]}
-    """Points of the vessel frame the models attach to; default: the paper's crane base (on a
-    hull of other dimensions in proportion to its length and beam, 6 cm above its deck)."""
+    """Points of the vessel frame the models attach to; default: the paper's crane base."""
     thrusters: Annotated[list[ThrusterSettings], Field(max_length=100)] = DEFAULT_THRUSTERS
     """Default: two azimuths aft (150 kN) and two bow tunnels (80 kN): a choice for the
     paper's barge, which the paper does not give; on a hull of other dimensions placed in
@@ -452,7 +451,10 @@ PayloadSize = Annotated[list[Range(0.01, 100.0)], Field(min_length=3, max_length
 
 
 class CraneSettings(_Settings):
-    """The crane on the vessel (paper Table 2): column, boom, slew and luff servos."""
+    """The crane on the vessel (paper Table 2): column, boom, slew and luff servos; with
+    ``jib_length_m`` a knuckle-boom crane, whose jib luffs at the main boom's tip (the
+    knuckle). Its parts are bodies on the vessel with their masses (each a uniform rod's
+    inertia): the vessel carries and feels them as they slew and luff."""
 
     base_point: Annotated[str, Field(max_length=100)] = "crane_base"
     """Name of the vessel's named point the crane stands on (vessel frame, m)."""
@@ -467,6 +469,18 @@ class CraneSettings(_Settings):
                                                            alias="slew_rate_deg_s")
     luff_rate_rad_s: Angle(0.0, 90.0, above=True) = Field(math.radians(1.0),
                                                            alias="luff_rate_deg_s")
+    pedestal_mass_kg: Range(0.0, 1.0e7) = 8000.0
+    """The column's mass (the slewing part with it), on the slewing axis; default: a choice
+    for the paper's crane, which the paper does not give."""
+    boom_mass_kg: Range(0.0, 1.0e7) = 3000.0
+    """The main boom's mass, spread along it."""
+    jib_length_m: Range(0.5, 300.0) | None = None
+    """A knuckle-boom crane's jib, hinged at the main boom's tip; the tip is its end."""
+    jib_mass_kg: Range(0.0, 1.0e7) = 0.0
+    knuckle_rad: Degrees = Field(0.0, alias="knuckle_deg")
+    """Initial knuckle angle: the jib's angle to the main boom, positive up (0: in line)."""
+    knuckle_rate_rad_s: Angle(0.0, 90.0, above=True) = Field(math.radians(1.0),
+                                                              alias="knuckle_rate_deg_s")
     safe_working_load_N: Range(0.0, 1.0e10, above=True) | None = None
     """The crane's safe working load at the tip: a run whose wire tension exceeds it says so
     (summary.json warnings, and on stderr)."""
@@ -615,13 +629,33 @@ class TuggerSettings(_Settings):
     """The line's axial stiffness (a 20 mm fibre-core steel rope, about 1e7 N)."""
 
 
+class SpreaderSettings(_Settings):
+    """A spreader bar (``[rigging.spreader]``): a rigid beam of its own mass along the
+    payload's x over its centre of gravity, hung from the hook by two upper slings to its
+    ends; the rigging's slings then run from its ends (each from the end on its pad-eye's
+    side of the centre of gravity) to the pad-eyes."""
+
+    length_m: Range(0.1, 100.0)
+    mass_kg: Range(0.0, 1.0e7)
+    upper_sling_length_m: Range(0.05, 100.0)
+    upper_sling_ea_N: Range(1.0e3, 1.0e11) = 2.0e7
+
+    @model_validator(mode="after")
+    def _reach(self) -> SpreaderSettings:
+        if self.upper_sling_length_m <= self.length_m / 2:
+            raise ValueError("upper_sling_length_m: must exceed half the spreader's length "
+                             "(the slings meet at the hook above it)")
+        return self
+
+
 class RiggingSettings(_Settings):
     """The rigging between the hook and the payload: 1 to 16 slings, each to a pad-eye, of
-    unequal lengths where the payload is to hang as statics says; ``[slings]`` is then not
-    used (without ``[rigging]``: four equal slings to the top corners or the four
-    pad-eyes)."""
+    unequal lengths where the payload is to hang as statics says, from the hook or from a
+    spreader bar's ends; ``[slings]`` is then not used (without ``[rigging]``: four equal
+    slings to the top corners or the four pad-eyes)."""
 
     slings: Annotated[list[RiggingSlingSettings], Field(min_length=1, max_length=MAX_SLINGS)]
+    spreader: SpreaderSettings | None = None
 
 
 class PartSettings(_Settings):
@@ -778,13 +812,17 @@ def parse_condition(text: str) -> tuple[str, str, float]:
     return words[0], words[1], value
 
 
+CRANE_ACTIONS = ("slew", "luff", "knuckle")
+
+
 class EventSettings(_Settings):
     """One scripted event of the schedule: fires once, at ``at_s`` or when ``when`` first
-    holds. Actions: winch (speed_m_s, > 0 pays out, 0 stops), slew / luff (to angle_deg at the
-    crane's rate), hold (winch stopped, crane held where it is), release (the tugger line
-    ``tugger`` let go, as before the splash zone), stop (ends the run)."""
+    holds. Actions: winch (speed_m_s, > 0 pays out, 0 stops), slew / luff / knuckle (to
+    angle_deg at the crane's rate; knuckle: a knuckle-boom crane's jib), hold (winch
+    stopped, crane held where it is), release (the tugger line ``tugger`` let go, as before
+    the splash zone), stop (ends the run)."""
 
-    action: Literal["winch", "slew", "luff", "hold", "release", "stop"]
+    action: Literal["winch", "slew", "luff", "knuckle", "hold", "release", "stop"]
     at_s: Range(0.0, 1.0e6) | None = None
     when: Annotated[str, Field(max_length=200)] | None = None
     speed_m_s: Range(-10.0, 10.0) | None = None
@@ -804,12 +842,13 @@ class EventSettings(_Settings):
                 raise ValueError(f"when: {exc}") from None
         if self.action == "winch" and self.speed_m_s is None:
             raise ValueError("speed_m_s: required for action 'winch'")
-        if self.action in ("slew", "luff") and self.angle_rad is None:
+        if self.action in CRANE_ACTIONS and self.angle_rad is None:
             raise ValueError(f"angle_deg: required for action {self.action!r}")
         if self.action != "winch" and self.speed_m_s is not None:
             raise ValueError(f"speed_m_s: only for action 'winch', not {self.action!r}")
-        if self.action not in ("slew", "luff") and self.angle_rad is not None:
-            raise ValueError(f"angle_deg: only for actions 'slew' and 'luff', not {self.action!r}")
+        if self.action not in CRANE_ACTIONS and self.angle_rad is not None:
+            raise ValueError(f"angle_deg: only for actions 'slew', 'luff' and 'knuckle', not "
+                             f"{self.action!r}")
         return self
 
 
@@ -833,11 +872,21 @@ class Scenario(EnvironmentSettings):
     output: OutputSettings = OutputSettings()
     schedule: Annotated[list[EventSettings], Field(max_length=10000)] = []
 
+    def crane_tip(self) -> tuple[float, float]:
+        """The crane tip's reach from the slewing axis and height above the calm waterline
+        (m) at the initial angles: boom (and jib) as straight rods from the column's top."""
+        w = self.crane
+        base = self.vessel.named_points[w.base_point]
+        reach = w.boom_length_m * math.cos(w.luff_rad)
+        height = base[2] + w.height_m + w.boom_length_m * math.sin(w.luff_rad)
+        if w.jib_length_m is not None:
+            reach += w.jib_length_m * math.cos(w.luff_rad + w.knuckle_rad)
+            height += w.jib_length_m * math.sin(w.luff_rad + w.knuckle_rad)
+        return reach, height
+
     def crane_tip_height(self) -> float:
-        """Height (m) of the crane tip above the calm waterline at the initial luff angle."""
-        base = self.vessel.named_points[self.crane.base_point]
-        return base[2] + self.crane.height_m + self.crane.boom_length_m * math.sin(
-            self.crane.luff_rad)
+        """Height (m) of the crane tip above the calm waterline at the initial angles."""
+        return self.crane_tip()[1]
 
     def winch_max_length(self) -> float:
         """The winch's longest wire (m): as given, or as long as the water depth allows (the
@@ -913,6 +962,9 @@ class Scenario(EnvironmentSettings):
                 known = ", ".join(sorted(p.pad_eyes or {})) or "none: give [payload] pad_eyes"
                 raise ValueError(f"tuggers.{i}.pad_eye: {tugger.pad_eye!r} is not a payload "
                                  f"pad-eye ({known})")
+        if self.rigging is not None and self.rigging.spreader is not None and p.start == "deck":
+            raise ValueError("rigging.spreader: a spreader bar starts hanging (payload.start = "
+                             "\"hanging\"); a deck start with one is not built yet")
         if self.rigging is not None:
             eyes = self.payload.pad_eyes or {}
             for i, sling in enumerate(self.rigging.slings):
@@ -956,6 +1008,15 @@ class Scenario(EnvironmentSettings):
                 and self.output.statistics_from_s >= self.duration_s):
             raise ValueError(f"output.statistics_from_s: {self.output.statistics_from_s} s must "
                              f"be less than duration_s = {self.duration_s} s")
+        if self.crane.jib_length_m is None:
+            for key in ("jib_mass_kg", "knuckle_rad", "knuckle_rate_rad_s"):
+                if key in self.crane.model_fields_set:
+                    raise ValueError(f"crane.{key.replace('_rad', '_deg')}: only for a "
+                                     "knuckle-boom crane (crane.jib_length_m)")
+            for i, event in enumerate(self.schedule):
+                if event.action == "knuckle":
+                    raise ValueError(f"schedule.{i}.action: 'knuckle' needs a knuckle-boom "
+                                     "crane (crane.jib_length_m)")
         if self.crane.base_point not in self.vessel.named_points:
             raise ValueError(f"crane.base_point: {self.crane.base_point!r} is not one of the "
                              f"vessel's named_points ({', '.join(self.vessel.named_points)})")

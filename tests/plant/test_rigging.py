@@ -88,3 +88,49 @@ def test_a_scenario_with_eight_slings_writes_eight_tension_columns(tmp_path):
                              str(tmp_path / "bad")], capture_output=True, text=True)
     assert result.returncode == 2
     assert result.stderr.count("\n") == 1 and "rigging.slings.7.pad_eye" in result.stderr
+
+
+def _spread_tensions(weight, length, reach, ea):
+    """A sling of unstretched ``length`` reaching ``reach`` across, carrying ``weight``
+    vertically: its tension T = weight l / h with l = length (1 + T / EA) stretched and
+    h = sqrt(l^2 - reach^2) its drop (a fixed point, to 1e-15)."""
+    tension = weight
+    for _ in range(100):
+        span = length * (1.0 + tension / ea)
+        tension = weight * span / math.sqrt(span**2 - reach**2)
+    return tension
+
+
+def test_a_spreader_bar_hangs_as_its_statics_says():
+    """A 5 t cube (pad-eyes at its top corners, 1 m apart) under a 3 m, 800 kg spreader bar
+    on two 2.5 m upper slings, a 2 m sling from each of its ends to the two pad-eyes on that
+    side. Symmetric: each lower sling carries a quarter of the payload's weight vertically,
+    each upper sling half of the payload's and the bar's: T = W l / h at the stretched
+    length l and drop h of its reach (1.118 m below, 1.5 m above) worked out here. The start
+    against it to 1e-6 (the placement's tolerance; the upper slings to 2e-5: the bar is
+    placed level on their mean force, and MuJoCo's solver, which finds all the ropes' forces
+    together, leaves its two ends 0.6 N apart), the bar level under the hook and the wire
+    carrying all; after 5 s in still water (the slings' bounce damped) to 1e-3."""
+    mass, bar = 5000.0, 800.0
+    eyes = [(x, y, 0.5) for x, y in ((0.5, 0.5), (0.5, -0.5), (-0.5, 0.5), (-0.5, -0.5))]
+    params = lift.LiftParameters(rigging=tuple((e, 2.0, 2.0e7) for e in eyes),
+                                 payload_mass=mass, spreader=(3.0, bar, 2.5, 2.0e7))
+    sim = LiftSimulation(Environment.realise({}), params, base=(0.0, 0.0, 60.0))
+    lower = _spread_tensions(mass * G / 4, 2.0, math.hypot(1.0, 0.5), 2.0e7)
+    upper = _spread_tensions((mass + bar) * G / 2, 2.5, 1.5, 2.0e7)
+    d, h = sim.data, sim.handles
+
+    def check(rtol, upper_rtol):
+        assert np.allclose(d.sensordata[list(h.sling_sensors)], lower, rtol=rtol, atol=0.0)
+        assert np.allclose(d.sensordata[list(h.spreader_sensors)], upper, rtol=upper_rtol,
+                           atol=0.0)
+
+    check(1e-6, 2e-5)
+    spreader = sim.model.body("spreader").id
+    hook = d.xpos[h.hook]
+    assert np.allclose(d.xpos[spreader][:2], hook[:2], atol=1e-9)
+    assert np.allclose(d.xquat[spreader], [1, 0, 0, 0], atol=1e-9)
+    weight = (mass + bar + params.hook_mass + params.wire_mass_per_length * params.wire_length)
+    assert sim.wire_tension() == pytest.approx(weight * G, rel=1e-6)
+    sim.advance(int(5.0 / sim.model.opt.timestep))
+    check(1e-3, 1e-3)
