@@ -71,6 +71,12 @@ def _depth_bins(depth: np.ndarray, values: np.ndarray, width: float):
     return (np.array(centres), np.array(means), np.array(lows), np.array(highs))
 
 
+def _near(degrees: np.ndarray, reference: float) -> np.ndarray:
+    """Angles (deg) on the branch within 180 deg of ``reference``: a heading about 180 deg
+    drawn as one line, not jumping between +180 and -180."""
+    return reference + (np.asarray(degrees, float) - reference + 180.0) % 360.0 - 180.0
+
+
 def plot_run(folder: Path, tables, title: str, payload_height: float | None = None) -> None:
     """The run's plots, each titled with the scenario:
 
@@ -121,7 +127,8 @@ def plot_run(folder: Path, tables, title: str, payload_height: float | None = No
             ("north_m", "surge: north [m]"), ("east_m", "sway: east [m]"),
             ("cog_z_m", "heave: centre of gravity z [m]"), ("roll_deg", "roll [deg]"),
             ("pitch_deg", "pitch [deg]"), ("heading_deg", "heading [deg]")), strict=True):
-        ax.plot(v["time_s"], v[key], lw=0.9)
+        values = v[key] if key != "heading_deg" else _near(v[key], v[key][0])
+        ax.plot(v["time_s"], values, lw=0.9)
         ax.set_ylabel(label)
     _save_grid(plt, fig, axes, f"Vessel motions{suffix}", folder / "vessel.png")
 
@@ -131,7 +138,10 @@ def plot_run(folder: Path, tables, title: str, payload_height: float | None = No
         for ax, (name, unit) in zip(axes[:, 0], (("north", "m"), ("east", "m"),
                                                  ("heading", "deg")), strict=True):
             for kind, style in (("measured", "-"), ("estimated", "--"), ("set", ":")):
-                ax.plot(dp["time_s"], dp[f"{name}_{kind}_{unit}"], style, lw=0.9, label=kind)
+                values = dp[f"{name}_{kind}_{unit}"]
+                if name == "heading":
+                    values = _near(values, dp["heading_set_deg"][0])
+                ax.plot(dp["time_s"], values, style, lw=0.9, label=kind)
             ax.set_ylabel(f"{name} [{unit}]")
             ax.legend(loc="upper right", fontsize=8)
         for ax, (key, label) in zip(axes[:, 1], (

@@ -35,6 +35,7 @@ DRY = (0.95, 0.8, 0.1, 1.0)  # yellow in air; both apart from the grey hull
 HULL = (0.72, 0.74, 0.77, 1.0)  # marine grey
 CRANE = (0.98, 0.76, 0.05, 1.0)  # safety yellow
 HOOK = (0.25, 0.25, 0.27, 1.0)
+TUGGER = (0.1, 0.75, 0.3, 1.0)  # green: the tugger lines, apart from the orange slings
 WATER = (0.06, 0.34, 0.42)  # open-sea blue-green seen under water near the surface
 WATER_VISIBILITY = 35.0  # m, where an object has faded into the water colour
 DAYLIGHT_E_FOLD = 30.0  # m, depth over which the daylight under water falls by 1/e
@@ -78,10 +79,12 @@ def check_gl() -> None:
                          f"with MUJOCO_GL=egl") from None
 
 
-def sea_grid(centre: tuple[float, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """x, y (P,) of the drawn sea's vertices around ``centre`` and its faces (F, 3)."""
+def sea_grid(centre: tuple[float, float], size: float = SEA_SIZE
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """x, y (P,) of the drawn sea's vertices, a square of side ``size`` (m) around
+    ``centre``, and its faces (F, 3)."""
     n = SEA_POINTS
-    xs = np.linspace(-SEA_SIZE / 2, SEA_SIZE / 2, n)
+    xs = np.linspace(-size / 2, size / 2, n)
     gx, gy = np.meshgrid(xs + centre[0], xs + centre[1], indexing="ij")
     i, j = np.meshgrid(np.arange(n - 1), np.arange(n - 1), indexing="ij")
     a = (i * n + j).ravel()
@@ -97,7 +100,7 @@ class Scene:
         import mujoco
 
         from seamujoco.environment import Environment
-        from seamujoco.plant.from_scenario import build_plant
+        from seamujoco.plant.from_scenario import build_plant, vessel_for
         from seamujoco.plant.plant import geom_box_corners
         from seamujoco.scenario.load import scenario_from_dict
 
@@ -116,6 +119,8 @@ class Scene:
         self.wet = payload["submerged_fraction"] > 0.0
         self.depth = payload["payload_depth_m"]
         self.tension = crane["wire_tension_N"]
+        # the tugger lines: drawn from their vessel points to their pad-eyes while they pull
+        self.tugger_tensions = [payload[f"tugger_{t.name}_tension_N"] for t in sc.tuggers]
         # the inset graph: tension and depth over the rendered window
         start = self.record_times[0] if options.start is None else options.start
         end = self.record_times[-1] if options.end is None else options.end
@@ -123,7 +128,10 @@ class Scene:
         self.inset_series = (self.record_times[window], self.tension[window] / 1e3,
                              self.depth[window])
         x0, y0 = sc.vessel.initial_position_m
-        self.sea_x, self.sea_y, faces = sea_grid((x0, y0))
+        vessel = vessel_for(sc, self.env)
+        # the drawn sea: the paper's 160 m, or three lengths of a longer vessel
+        self.sea_size = max(SEA_SIZE, 3.0 * vessel.geometry.length)
+        self.sea_x, self.sea_y, faces = sea_grid((x0, y0), self.sea_size)
 
         def decorate(spec):
             spec.visual.global_.offwidth = max(options.width, 640)
@@ -167,12 +175,14 @@ class Scene:
                                     meshname="sea_below", contype=0, conaffinity=0, mass=0.0,
                                     rgba=[0.2, 0.45, 0.6, 0.3])
 
-        sim = build_plant(sc, self.env, decorate=decorate)
+        sim = build_plant(sc, self.env, vessel=vessel, decorate=decorate)
         self.model, self.data, self.lift = sim.model, sim.data, sim.lift
         if self.qpos.shape[1] != self.model.nq:
             raise InputError(f"render: {run_dir}: replay.npz holds poses of {self.qpos.shape[1]} "
                              f"numbers, the scenario's model has {self.model.nq}")
         self.vessel_body = sim.handles.body
+        self.overview_distance = max(36.0, sim.vessel.geometry.length)
+        self.line_radius = 0.04 * self.overview_distance / 36.0  # a tugger line's, drawn
         m = self.model
         self.sea_geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "sea")
         self.sea_below_geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "sea_below")
@@ -212,7 +222,7 @@ class Scene:
                 m.geom_rgba[m.body_geomadr[b]:m.body_geomadr[b] + m.body_geomnum[b]] = colour
         self.seabed = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "seabed")
         if self.seabed >= 0:  # finite where drawn: the infinite plane would hide the horizon
-            m.geom_size[self.seabed, :2] = SEA_SIZE / 2
+            m.geom_size[self.seabed, :2] = self.sea_size / 2
         # quaternion blocks of qpos, normalised after interpolation
         self.quats = [int(m.jnt_qposadr[j]) + (3 if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE
                                                 else 0)
@@ -262,7 +272,7 @@ class Scene:
         self.sea_z = self.env.elevation(self.sea_x, self.sea_y, t)
         world = np.column_stack([self.sea_x, self.sea_y, self.sea_z])
         n = SEA_POINTS
-        step = SEA_SIZE / (n - 1)
+        step = self.sea_size / (n - 1)
         dzdx, dzdy = np.gradient(self.sea_z.reshape(n, n), step, step)
         normal = np.column_stack([-dzdx.ravel(), -dzdy.ravel(), np.ones(n * n)])
         normal /= np.linalg.norm(normal, axis=1)[:, None]
@@ -292,7 +302,8 @@ class Scene:
         name = self.options.camera
         if name == "overview":
             cam.lookat[:] = 0.3 * vessel + 0.7 * payload
-            cam.distance, cam.azimuth, cam.elevation = 36.0, 60.0, -18.0  # from starboard
+            # from starboard, as far as the paper's barge is long (a longer vessel's length)
+            cam.distance, cam.azimuth, cam.elevation = self.overview_distance, 60.0, -18.0
         elif name == "follow":
             # close on the payload (large in the frame), from 3 m above the mean surface so
             # that the surface stays in view with the payload seen through it
@@ -344,8 +355,28 @@ class Scene:
         mesh = self.surfaces[0 if above else 1][0]
         self.mujoco.mjr_uploadMesh(self.model, self.renderer._mjr_context, mesh)
         self.renderer.update_scene(self.data, self.camera)
+        self._draw_tuggers(t)
         image = self.renderer.render()
         return inset(overlay(image, self._caption(t, wet)), *self.inset_series, t)
+
+    def _draw_tuggers(self, t: float) -> None:
+        """Each tugger line that pulls at t as a line from its vessel point to its pad-eye
+        (they are forces, not bodies: the scene gets them as extra geoms)."""
+        mujoco, d, scene = self.mujoco, self.data, self.renderer.scene
+        i = self._record_index(t)
+        vessel, payload = self.vessel_body, self.lift.handles.payload
+        for (point, eye, *_), tension in zip(self.lift.parameters.tuggers,
+                                             self.tugger_tensions, strict=True):
+            if tension[i] <= 0.0 or scene.ngeom >= scene.maxgeom:
+                continue
+            start = d.xpos[vessel] + d.xmat[vessel].reshape(3, 3) @ np.asarray(point)
+            end = d.xpos[payload] + d.xmat[payload].reshape(3, 3) @ np.asarray(eye)
+            geom = scene.geoms[scene.ngeom]
+            mujoco.mjv_initGeom(geom, mujoco.mjtGeom.mjGEOM_CAPSULE, np.zeros(3), np.zeros(3),
+                                np.zeros(9), np.array(TUGGER, np.float32))
+            mujoco.mjv_connector(geom, mujoco.mjtGeom.mjGEOM_CAPSULE, self.line_radius, start,
+                                 end)
+            scene.ngeom += 1
 
     def _caption(self, t: float, wet: bool) -> str:
         i = self._record_index(t)

@@ -53,6 +53,9 @@ from seamujoco.model._winch_kernel import wire_tension_kernel
 from seamujoco.model.wire import STEEL_DENSITY
 
 SLINGS = 4
+DECK_SLACK = 0.005
+"""m the slings hang slack at a deck start: taut ropes at zero stretch are at the corner of
+their tension-only law, which the start's stability check cannot linearise."""
 
 
 @dataclass(frozen=True)
@@ -758,7 +761,6 @@ def place_payload(model: mujoco.MjModel, data: mujoco.MjData, p: LiftParameters,
         data.ctrl[act] = angle
         servos.append((int(model.jnt_qposadr[jid]), int(model.jnt_dofadr[jid]),
                        float(model.actuator_gainprm[act][0]), angle))
-    hang_plumb(model, data)
     set_sling_compliance(model, p)
     hook = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "hook")
     payload = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "payload")
@@ -809,7 +811,13 @@ def place_payload(model: mujoco.MjModel, data: mujoco.MjData, p: LiftParameters,
     model.dof_armature[held] = 1e15
     balance = np.empty(model.nv)
     data.qvel[:] = 0.0
+    # a luffed boom or a jib tilts the tip: the wire hung plumb from it, again as the servos
+    # deflect (a level boom's tip tilts only with the vessel: seamujoco.plant.plant plumbs
+    # it on the vessel's start)
+    tilted = p.luff != 0.0 or p.knuckle != 0.0
     for _ in range(20):
+        if tilted:
+            hang_plumb(model, data)
         mujoco.mj_forward(model, data)
         hang_payload()
         mujoco.mj_forward(model, data)

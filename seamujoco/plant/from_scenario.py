@@ -106,8 +106,7 @@ def lift_parameters(sc: Scenario) -> lift.LiftParameters:
 
 
 DECK_REACH = 0.1  # m: the crane tip over the deck start's hook point, at most this far off
-DECK_SLACK = 0.005  # m the slings hang slack on the deck: taut ropes at zero stretch are at
-# the corner of their tension-only law, which the start's stability check cannot linearise
+DECK_SLACK = lift.DECK_SLACK
 
 
 def _deck_origin(sc: Scenario, params: lift.LiftParameters) -> tuple:

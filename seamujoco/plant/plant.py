@@ -145,6 +145,29 @@ class Plant(SteppedModel):
                 mujoco.mj_forward(m, d)
             loads.settle()
 
+    def _slacken_deck_rigging(self) -> None:
+        """A deck start on the vessel's steady motion: the hook hangs plumb from the tip,
+        which the vessel's heel and trim move across the deck by their angle times the tip's
+        height over it, and a sling would start stretched against the deck's contact (one
+        of a 60 t anchor's at 224 kN, 18 m under the tip, at 0.1 deg of roll). The wire is
+        paid out at the start by what keeps every sling lift.DECK_SLACK short of taut, as
+        the rigging was set on the calm deck."""
+        m, d, loads = self.model, self.data, self.lift
+        handles, params = loads.handles, loads.parameters
+        lengths = params.sling_lengths
+        for _ in range(5):
+            spans = d.ten_length[list(handles.slings)]
+            excess = float(np.max(spans - (lengths - lift.DECK_SLACK)))
+            if excess <= 1e-9:
+                return
+            # the hook lowered by the excess over the steepest sling's vertical share
+            hook = d.site_xpos[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "hook_point")]
+            corners = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"corner_{i}")
+                       for i in range(len(lengths))]
+            shares = (hook[2] - d.site_xpos[corners, 2]) / spans
+            loads.set_length(loads.length + 1.05 * excess / float(shares.min()))
+            loads.settle()
+
     def _check_payload_clear(self, params) -> None:
         """Refuse a start with the payload inside the hull (its geoms' boxes against the hull's box:
         a payload lowered into the deck by a short wire got a 54 MN kick and "completed") or
@@ -246,6 +269,7 @@ class Plant(SteppedModel):
         on_deck = self.lift is not None and self.lift.parameters.deck_origin is not None
         if on_deck:  # the payload on the deck, its rigging slack over it: all move as one
             self.lift.settle()
+            self._slacken_deck_rigging()
         elif self.lift is not None:
             # the wire hangs plumb from the displaced crane tip: its top ball joint turns it
             # back by the boom's orientation

@@ -6,7 +6,7 @@ whose eigenvalue lies outside the unit circle grows every step: the run would di
 explicit parts of the step (rope and servo stiffness, the wire's lateral modes, whose
 stiffness grows with its tension: omega ~ sqrt(12 T / mu) / l for a link of length l)
 set the largest stable step; the loads' own stiffness (hydrostatics, added mass) is slow
-and left out.
+and left out, and so are the contacts (solved implicitly within the step).
 """
 
 from __future__ import annotations
@@ -23,6 +23,13 @@ GROWTH_LIMIT = 1.01
 (the finite differences about a hanging, turning payload), unstable ones 1.5 and more."""
 
 
+FD_STEP = 1e-8
+"""The finite differences' step (m, rad, m/s): within a rope's stretch at the start (a short
+stiff wire's, on the theta method, was 3.6e-7 m, and 1e-6 stepped across its slack limit,
+where the force is not differentiable: a growth of 158 read for a stable model); centred
+differences keep their error at 1e-8 of the derivatives."""
+
+
 def step_growth(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[float, int]:
     """(|lambda|_max of the step's transition matrix, the dof that leads its mode) at the
     state of ``data`` (left as it was: the differences are taken on a copy)."""
@@ -30,7 +37,15 @@ def step_growth(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[float, int]
     mujoco.mj_copyData(work, model, data)
     n = 2 * model.nv + model.na
     a = np.zeros((n, n))
-    mujoco.mjd_transitionFD(model, work, 1e-6, True, a, None, None, None)
+    # without the contacts: their forces are found implicitly with the step (MuJoCo keeps a
+    # contact's time constant at two steps or more), and resting with friction they are not
+    # differentiable: a cube at rest on a deck read as growing 187 times a step
+    flags = model.opt.disableflags
+    model.opt.disableflags = flags | mujoco.mjtDisableBit.mjDSBL_CONTACT
+    try:
+        mujoco.mjd_transitionFD(model, work, FD_STEP, True, a, None, None, None)
+    finally:
+        model.opt.disableflags = flags
     values, vectors = np.linalg.eig(a)
     k = int(np.argmax(np.abs(values)))
     dof = int(np.argmax(np.abs(vectors[: 2 * model.nv, k]).reshape(2, -1).max(axis=0)))

@@ -379,9 +379,10 @@ class VesselSettings(_Settings):
         if (self.hull == "mesh") != (self.mesh_file is not None):
             raise ValueError("mesh_file: needed for hull 'mesh', and only for it")
         if self.hull == "mesh":
+            # (a value equal to its default is what a run's scenario.json writes back)
             for key in ("length_m", "beam_m", "depth_m", "bilge_radius_m", "bow_rake_fraction",
                         "bow_rake_height_m"):
-                if key in self.model_fields_set:
+                if getattr(self, key) != type(self).model_fields[key].default:
                     raise ValueError(f"{key}: a mesh hull's dimensions are its mesh's")
             return self
         if self.hull == "box":
