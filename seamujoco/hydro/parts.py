@@ -140,18 +140,18 @@ def displaced(part: Part) -> tuple[float, np.ndarray, np.ndarray]:
         volume, centroid = math.pi * r * r * length, np.zeros(3)
         across = (3 * r * r + length * length) / 12.0
         inertia = np.diag([across, across, r * r / 2])
-    else:  # the tube, and the roof at the top of an open-bottom cylinder
+    else:  # the tube over the whole length, and the roof inside its top (open bottom)
         r, length, t = a / 2, c, part.wall_thickness
         inner = r - t
         tube = math.pi * (r * r - inner * inner) * length
-        roof = math.pi * r * r * t if part.ends == "open_bottom" else 0.0
+        roof = math.pi * inner * inner * t if part.ends == "open_bottom" else 0.0
         volume = tube + roof
         roof_z = length / 2 - t / 2
         z = roof * roof_z / volume
         centroid = np.array([0.0, 0.0, z])
         rings = r * r + inner * inner
         tube_i = np.diag([(3 * rings + length * length) / 12.0] * 2 + [rings / 2]) * tube
-        roof_i = np.diag([(3 * r * r + t * t) / 12.0] * 2 + [r * r / 2]) * roof
+        roof_i = np.diag([(3 * inner * inner + t * t) / 12.0] * 2 + [inner * inner / 2]) * roof
         offsets = np.diag([1.0, 1.0, 0.0])
         inertia = (tube_i + tube * z * z * offsets
                    + roof_i + roof * (roof_z - z) ** 2 * offsets) / volume

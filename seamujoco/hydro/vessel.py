@@ -14,6 +14,7 @@ from scipy import optimize
 
 from seamujoco.errors import InputError
 from seamujoco.hydro.bem import HydroDatabase
+from seamujoco.scenario.schema import DEFAULT_THRUSTERS
 from seamujoco.hydro.hull import HullGeometry, box_draft, hull_mesh
 from seamujoco.hydro.hull_file import floated_hull, mesh_fingerprint, read_hull_mesh
 from seamujoco.hydro.hydrostatics import Hydrostatics, hydrostatics
@@ -130,7 +131,7 @@ def _sized_defaults(spec, geom: HullGeometry) -> dict:
         return update
     sx, sy = geom.length / L0, geom.beam / B0
     force = (spec.mass_kg / m0) ** (2.0 / 3.0)
-    if "thrusters" not in spec.model_fields_set:
+    if spec.thrusters == DEFAULT_THRUSTERS:  # (a run's scenario.json writes them back)
         update["thrusters"] = [t.model_copy(update={
             "x_m": t.x_m * sx, "y_m": t.y_m * sy, "max_thrust_N": t.max_thrust_N * force,
             "rate_N_s": t.rate_N_s * force}) for t in spec.thrusters]

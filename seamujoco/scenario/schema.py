@@ -1011,7 +1011,7 @@ class Scenario(EnvironmentSettings):
                              f"be less than duration_s = {self.duration_s} s")
         if self.crane.jib_length_m is None:
             for key in ("jib_mass_kg", "knuckle_rad", "knuckle_rate_rad_s"):
-                if key in self.crane.model_fields_set:
+                if getattr(self.crane, key) != CraneSettings.model_fields[key].default:
                     raise ValueError(f"crane.{key.replace('_rad', '_deg')}: only for a "
                                      "knuckle-boom crane (crane.jib_length_m)")
             for i, event in enumerate(self.schedule):

@@ -147,7 +147,8 @@ def test_defaults_follow_the_hull(box):
     paper = vessel_data(VesselSettings(), RHO, G, load_database=False).settings
     big = vessel_data(VesselSettings.model_validate(
         {"hull": "box", "length_m": 72.5, "beam_m": 19.2, "depth_m": 5.4,
-         "mass_kg": 574_000.0 * 8, "named_points": {"crane_base": [11.0, -9.0, 2.3]}}), RHO, G, load_database=False).settings
+         "mass_kg": 574_000.0 * 8, "named_points": {"crane_base": [11.0, -9.0, 2.3]}}),
+        RHO, G, load_database=False).settings
     for a, b in zip(paper.thrusters, big.thrusters, strict=True):
         assert (b.x_m, b.y_m) == pytest.approx((2 * a.x_m, 2 * a.y_m))
         assert b.max_thrust_N == pytest.approx(4 * a.max_thrust_N)

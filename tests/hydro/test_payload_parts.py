@@ -47,12 +47,13 @@ def test_the_default_payload_is_the_papers_box():
 
 def test_an_open_bottom_cylinder_displaces_its_steel():
     """The flooded anchor displaces its wall and roof: the same volume as the difference of
-    two fine cylinder meshes plus the roof disc's, and its weight in water is m g less the
-    buoyancy of that steel."""
+    two fine cylinder meshes plus the roof disc's inside the wall's top (the wall runs the
+    whole 8 m: a roof as wide as the wall would count their corner twice), and its weight in
+    water is m g less the buoyancy of that steel."""
     _parts, props = _properties(ANCHOR)
     outer = trimesh.creation.cylinder(radius=2.5, height=8.0, sections=2048).volume
     inner = trimesh.creation.cylinder(radius=2.45, height=8.0, sections=2048).volume
-    roof = trimesh.creation.cylinder(radius=2.5, height=0.05, sections=2048).volume
+    roof = trimesh.creation.cylinder(radius=2.45, height=0.05, sections=2048).volume
     assert props.volume == pytest.approx(outer - inner + roof, rel=1e-5)
     assert props.weight_in_water == pytest.approx((60000.0 - RHO * props.volume) * G, rel=1e-12)
     assert 7.0 < props.volume < 7.5  # 7.2 m^3 of 5 cm steel for 60 t: 516 kN in water
@@ -162,12 +163,15 @@ def test_payload_info_prints_the_numbers_and_draws_the_parts(tmp_path, capsys):
                 "centre_of_gravity_m", "centre_of_buoyancy_m", "parts",
                 "natural_heave_period_s", "pendulum_period_s", "warnings"):
         assert key in report
-    assert report["weight_in_water_N"] == pytest.approx(516.2e3, rel=1e-3)
+    # the steel of a 5 m x 8 m skirt and its roof, 5 cm thick: (m - rho V) g
+    steel = math.pi * (2.5**2 - 2.45**2) * 8.0 + math.pi * 2.45**2 * 0.05
+    weight = (60000.0 - RHO * steel) * G
+    assert report["weight_in_water_N"] == pytest.approx(weight, rel=1e-9)
     assert np.array(report["added_mass_kg"]).shape == (6, 6)
     assert plot.stat().st_size > 10_000
     assert main(["payload", "info", str(case)]) == 0
     text = capsys.readouterr().out
-    assert "weight in water 516.2 kN" in text and "open_bottom" in text
+    assert f"weight in water {weight / 1e3:.4g} kN" in text and "open_bottom" in text
 
 
 def test_a_floating_payload_is_warned_of_in_info_and_in_the_runs_summary(tmp_path, capsys):

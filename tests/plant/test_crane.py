@@ -42,7 +42,7 @@ def test_a_knuckle_boom_tip_stands_where_its_geometry_puts_it(tmp_path):
     luff, knuckle, slew = math.radians(40), math.radians(-55), math.radians(-90)
     reach = 6.0 * math.cos(luff) + 4.0 * math.cos(luff + knuckle)
     height = 6.0 + 6.0 * math.sin(luff) + 4.0 * math.sin(luff + knuckle)
-    expected = [*base, reach * math.cos(slew), reach * math.sin(slew), height]
+    expected = base + np.array([reach * math.cos(slew), reach * math.sin(slew), height])
     rot = d.xmat[sim.handles.body].reshape(3, 3)
     tip = (d.site_xpos[sim.lift.handles.tip_site] - d.xpos[sim.handles.body]) @ rot
     assert np.allclose(tip, expected, atol=1e-3)

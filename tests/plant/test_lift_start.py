@@ -113,3 +113,33 @@ def test_a_payload_starting_in_the_water_starts_the_vessel_heeled_in_equilibrium
     roll = np.array([float(line.split(",")[column]) for line in lines[1:]])
     assert roll[0] < -0.1
     assert np.abs(roll - roll[0]).max() < 1e-3 * abs(roll[0])
+
+
+def test_a_body_resting_on_another_with_friction_reads_stable():
+    """A 5 t cube at rest on a heavy free box (its weight pressing it on, four contacts with
+    friction) is stable at 5 ms whatever the box weighs: the linearised step's growth within
+    GROWTH_LIMIT. (Differenced across the resting contact, whose friction is not
+    differentiable there, it read 187 a step and refused the deck starts of heavy vessels.)"""
+    import mujoco
+
+    from seamujoco.model.vessel import set_options
+    from seamujoco.plant.stability import GROWTH_LIMIT, step_growth
+
+    for mass in (5.7e5, 1.2e7):
+        spec = mujoco.MjSpec()
+        set_options(spec.option, 0.005, 0.0)
+        box = spec.worldbody.add_body(name="box")
+        box.add_freejoint()
+        box.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[50, 11, 4.5], pos=[0, 0, -1.5],
+                     mass=mass)
+        cube = spec.worldbody.add_body(name="payload", pos=[0, 0, 3.5 - 1e-7])
+        cube.add_freejoint()
+        cube.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.5, 0.5, 0.5], mass=5000.0,
+                      friction=[0.3, 0.005, 0.0001])
+        model = spec.compile()
+        data = mujoco.MjData(model)
+        data.xfrc_applied[2, 2] = -5000.0 * 9.81  # its weight, and the box's support of it
+        data.xfrc_applied[1, 2] = 5000.0 * 9.81
+        mujoco.mj_forward(model, data)
+        assert data.ncon == 4
+        assert step_growth(model, data)[0] <= GROWTH_LIMIT
