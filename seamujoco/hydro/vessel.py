@@ -14,10 +14,10 @@ from scipy import optimize
 
 from seamujoco.errors import InputError
 from seamujoco.hydro.bem import HydroDatabase
-from seamujoco.scenario.schema import DEFAULT_THRUSTERS
 from seamujoco.hydro.hull import HullGeometry, box_draft, hull_mesh
 from seamujoco.hydro.hull_file import floated_hull, mesh_fingerprint, read_hull_mesh
 from seamujoco.hydro.hydrostatics import Hydrostatics, hydrostatics
+from seamujoco.scenario.schema import DEFAULT_THRUSTERS
 
 #: Ship-shaped defaults: bilge radius, rake fraction and rake height (m, -, m).
 SHIP_DEFAULTS = (1.2, 0.15, 1.2)
