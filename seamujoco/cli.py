@@ -156,7 +156,7 @@ def _cmd_hull_build(args: argparse.Namespace) -> int:
     check_memory(memory, f"{what}: {body.mesh.nb_faces} wetted panels for the BEM solve",
                  "use larger panels")
     symmetry = type(body.mesh).__name__ == "ReflectionSymmetricMesh"
-    estimate = bem.estimated_seconds(body, len(omegas), len(headings))
+    estimate = bem.estimated_seconds(body, len(omegas), len(headings), math.isfinite(depth))
     print(f"Capytaine: {body.mesh.nb_faces} wetted panels (+{body.lid_mesh.nb_faces} lid"
           f"{', solved on the mirror half' if symmetry else ''}), {len(omegas)} frequencies "
           "and infinity, "

@@ -160,13 +160,16 @@ def solver_memory(body) -> float:
     return 3.0 * 16.0 * panels**2 / 2**planes
 
 
-SOLVE_SECONDS = (0.75, 888, 1.2)
-"""A frequency's solve with the Kochin functions, measured on the project's 2-core machine:
-(seconds, at that many hull and lid panels, growing with the panels to this power) on a
-mirror half; twice that for each mirror plane the mesh lacks."""
+SOLVE_SECONDS = (5.3, 2674, 1.2)
+"""A frequency's solve with the Kochin functions in deep water, measured on the project's
+2-core machine (the construction vessel, 24 headings: 336 s for 50 frequencies and
+infinity): (seconds, at that many hull and lid panels on a mirror half, growing with the
+panels to this power); twice that for each mirror plane the mesh lacks, and about twice in
+finite depth (its Green function; 756 s for the same hull at 100 m, the machine shared)."""
 
 
-def estimated_seconds(body, n_omegas: int, n_headings: int) -> float:
+def estimated_seconds(body, n_omegas: int, n_headings: int, finite_depth: bool = False
+                      ) -> float:
     """About how long :func:`solve` takes on a 2-core machine (s), from SOLVE_SECONDS: the
     influence matrices dominate, the headings add little (their right-hand sides share the
     factorised matrix)."""
@@ -177,6 +180,7 @@ def estimated_seconds(body, n_omegas: int, n_headings: int) -> float:
     while hasattr(mesh, "half"):
         planes, mesh = planes + 1, mesh.half
     per_solve = seconds * (panels / reference) ** power * 2.0 ** (1 - planes)
+    per_solve *= 2.0 if finite_depth else 1.0
     return (n_omegas + 1) * per_solve * (1.0 + 0.01 * n_headings)
 
 

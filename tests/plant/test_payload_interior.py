@@ -56,7 +56,7 @@ def test_the_interior_level_meets_the_outside_in_the_orifice_time(start):
     assert parts.level[0] == pytest.approx(4.0, abs=1e-9)  # first wet: level with the outside
     parts.level[0] = start
     sim.lift.apply(0.0, step=False)
-    steel = math.pi * (R**2 - (R - WALL) ** 2) * LENGTH + math.pi * R**2 * WALL
+    steel = math.pi * (R**2 - (R - WALL) ** 2) * LENGTH + INNER * WALL  # roof inside the wall
     gap = 4.0 - start
     assert sim.last["buoyancy_N"] == pytest.approx(RHO * G * (0.5 * steel + INNER * gap),
                                                    rel=1e-9)
@@ -87,7 +87,7 @@ def test_the_air_pocket_of_a_submerged_anchor_lifts_by_its_volume():
     sim.lift.apply(0.0, step=False)
     parts.level[0] = LENGTH - WALL - 1.0
     sim.lift.apply(0.0, step=False)
-    steel = math.pi * (R**2 - (R - WALL) ** 2) * LENGTH + math.pi * R**2 * WALL
+    steel = math.pi * (R**2 - (R - WALL) ** 2) * LENGTH + INNER * WALL  # roof inside the wall
     assert sim.last["buoyancy_N"] == pytest.approx(RHO * G * (steel + INNER * 1.0), rel=1e-9)
     assert sim.last["interior_flow_m3_s"] == pytest.approx(
         CD * VENT * math.sqrt(2 * RHO * G * 1.0 / RHO_AIR), rel=1e-9)
