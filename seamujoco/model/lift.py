@@ -36,8 +36,9 @@ impedance). The limit is then the sling's EA, no added compliance, and couples t
 the payload's trees implicitly (MuJoCo's implicit damping does not: a tendon's damping across
 two trees is left out of its implicit step).
 
-Contacts: the payload's box collides with the hull (set down on the deck) and with the seabed
-(``add_seabed``); the wire, hook and crane do not collide.
+Contacts: the payload's geoms collide with the hull (set down on the deck), with the seabed
+(``add_seabed``) and with the crane's column, boom and jib; the wire and the hook do not
+collide.
 """
 
 from __future__ import annotations
@@ -53,6 +54,9 @@ from seamujoco.model._winch_kernel import wire_tension_kernel
 from seamujoco.model.wire import STEEL_DENSITY
 
 SLINGS = 4
+CRANE_CONTACT = {"contype": 2, "conaffinity": 0}
+"""The crane's rods collide with the payload alone (its conaffinity takes this bit), not with
+the hull they stand on, the wire or each other."""
 DECK_SLACK = 0.005
 """m the slings hang slack at a deck start: taut ropes at zero stretch are at the corner of
 their tension-only law, which the start's stability check cannot linearise."""
@@ -368,12 +372,12 @@ def add_lift(spec: mujoco.MjSpec, parent, p: LiftParameters) -> None:
                    damping=1e5)
     # column, boom and jib: rods of their masses (MuJoCo gives each its capsule's inertia)
     slew.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[0, 0, 0, 0, 0, p.crane_height],
-                  size=[0.3, 0, 0], mass=p.pedestal_mass, contype=0, conaffinity=0)
+                  size=[0.3, 0, 0], mass=p.pedestal_mass, **CRANE_CONTACT)
     boom = slew.add_body(name="crane_boom", pos=[0, 0, p.crane_height])
     boom.add_joint(name="luff", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, -1, 0],
                    armature=1e5, damping=1e5)
     boom.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[0, 0, 0, p.boom_length, 0, 0],
-                  size=[0.2, 0, 0], mass=p.boom_mass, contype=0, conaffinity=0)
+                  size=[0.2, 0, 0], mass=p.boom_mass, **CRANE_CONTACT)
     tip_body, tip = boom, [p.boom_length, 0, 0]
     if p.jib_length > 0:
         tip_body = boom.add_body(name="crane_jib", pos=tip)
@@ -381,7 +385,7 @@ def add_lift(spec: mujoco.MjSpec, parent, p: LiftParameters) -> None:
                            armature=1e5, damping=1e5)
         tip_body.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE,
                           fromto=[0, 0, 0, p.jib_length, 0, 0], size=[0.15, 0, 0],
-                          mass=p.jib_mass, contype=0, conaffinity=0)
+                          mass=p.jib_mass, **CRANE_CONTACT)
         tip = [p.jib_length, 0, 0]
     tip_body.add_site(name="crane_tip", pos=tip, size=[0.1, 0.1, 0.1])
     for joint in p.crane_joints:
@@ -486,9 +490,11 @@ PAYLOAD_RGBA = [0.9, 0.8, 0.1, 1]
 
 
 def add_payload_geoms(spec: mujoco.MjSpec, payload, p: LiftParameters) -> None:
-    """The payload's geoms, massless (the body carries its mass), colliding with the deck and
-    the seabed: the box, or each part as its shape (a plate a thin box, a mesh its mesh)."""
-    contact = dict(mass=0.0, rgba=PAYLOAD_RGBA, contype=1, conaffinity=1, condim=3,
+    """The payload's geoms, massless (the body carries its mass), colliding with the deck, the
+    seabed and the crane: the box, or each part as its shape (a plate a thin box, a mesh its
+    mesh)."""
+    contact = dict(mass=0.0, rgba=PAYLOAD_RGBA, contype=1,
+                   conaffinity=1 | CRANE_CONTACT["contype"], condim=3,
                    friction=[0.3, 0.005, 0.0001])
     if p.payload_parts is None:
         a, b, c = p.payload_size

@@ -65,3 +65,58 @@ def test_a_payload_swung_against_the_hull_side_takes_an_impulse_of_m_dv(tmp_path
     momentum = 5000.0 * (before - after) + slings  # m dv = pull - contact, y
     assert abs(slings) > 0.02 * impulse  # the slings' share is there, and counted
     assert impulse == pytest.approx(momentum, rel=0.01)
+
+
+def test_a_payload_swung_against_the_crane_column_takes_an_impulse_of_m_dv(tmp_path):
+    """The crane's rods collide with the payload (not with the hull they stand on): the cube
+    hung 0.2 m clear of the column on a 1 m boom, started towards it at 0.8 m/s, takes from
+    it the impulse of its momentum balance along x (m dv less the slings' pull over the
+    contact) within 1 %; the contacts are with the column's geom alone."""
+    root = Path(__file__).resolve().parents[2]
+    case = tmp_path / "column.toml"
+    case.write_text(f'include = "{root / "scenarios" / "quick.toml"}"\n'
+                    '[sea]\nspectrum = "none"\n[current]\nspeed_m_s = 0.0\n'
+                    '[wind]\nspeed_m_s = 0.0\n[crane]\nslew_deg = 0.0\nboom_length_m = 1.0\n'
+                    '[cable]\nlength_m = 2.0\n')
+    sc = load_scenario(case)
+    env = Environment.realise(sc)
+    sim = build_plant(sc, env, vessel=vessel_for(sc, env))
+    m, d, h = sim.model, sim.data, sim.lift.handles
+    column = int(m.body_geomadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "crane_slew")])
+    gap = (d.xpos[h.payload][0] - 0.5) - (d.geom_xpos[column][0] + 0.3)
+    assert gap == pytest.approx(0.2, abs=0.05)
+    dof = h.payload_dof
+    d.qvel[dof] = -0.8  # towards the column (-x)
+    mujoco.mj_forward(m, d)
+    dt = m.opt.timestep
+    corners = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"corner_{i}") for i in range(4)]
+    hook = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "hook_point")
+
+    def slings_pull_x():
+        total = 0.0
+        for sensor, corner in zip(h.sling_sensors, corners, strict=True):
+            along = d.site_xpos[hook] - d.site_xpos[corner]
+            total += float(d.sensordata[sensor]) * along[0] / np.linalg.norm(along)
+        return total
+
+    impulse, slings, before, after, touched, others = 0.0, 0.0, None, None, False, set()
+    for _ in range(int(2.0 / dt)):
+        velocity = float(d.qvel[dof])
+        pull = slings_pull_x()
+        sim.advance(1)
+        force, _ = payload_contact_force(m, d, h.payload, sim.handles.body)
+        others |= {int(g) for i in range(d.ncon)
+                   for g in (d.contact[i].geom1, d.contact[i].geom2)
+                   if m.geom_bodyid[g] != h.payload}
+        if force > 0.0 and not touched:
+            touched, before = True, velocity
+        if touched:
+            impulse += force * dt
+            slings += pull * dt
+        if touched and force == 0.0:
+            after = float(d.qvel[dof])
+            break
+    assert touched and after is not None
+    assert others == {column}
+    momentum = 5000.0 * (after - before) - slings  # m dv = contact + pull, along x
+    assert impulse == pytest.approx(momentum, rel=0.01)
