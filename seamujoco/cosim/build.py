@@ -6,8 +6,12 @@ An FMU is a zip: ``modelDescription.xml`` (written here from the slave's ports, 
 descriptions and ModelStructure/InitialUnknowns), ``binaries/linux64/<model>.so``
 (pythonfmu's prebuilt wrapper), and ``resources/``: a loader module naming the slave class,
 pythonfmu's Python side, ``cosim.json`` and what the model carries (the environment
-realisation, or the scenario as run). The slaves import seamujoco from the installation that
-built them (its path is in ``resources/python_path.txt``). Beside each FMU an
+realisation, or the scenario as run, with every file it names: the vessel's hydrodynamic
+database, a mesh hull's and the payload's mesh files, under ``resources/files/``), and
+``documentation/index.html`` saying what a host needs. No path of the building machine is in
+an FMU: the slaves import seamujoco from the host's Python, which must have this version
+installed (a Python host: its own environment; a host that embeds Python: the interpreter
+it embeds, with PYTHONPATH where seamujoco is installed). Beside each FMU an
 ``<model>_OspModelDescription.xml`` lists its variable groups (OSP's extension): the wave
 components and each query point, so a cosim user connects groups, not hundreds of ports.
 """
@@ -17,7 +21,6 @@ from __future__ import annotations
 import json
 import math
 import shutil
-import sysconfig
 import tempfile
 import zipfile
 from pathlib import Path
@@ -54,8 +57,9 @@ def _runtime(fmi: int) -> Path:
 
 def _loader(model: str, fmi: int) -> str:
     # pythonfmu's runtime executes this text again on every instantiation, with __file__
-    # that of the first one loaded in the process (whose folder may be gone): read the
-    # path file only when seamujoco is not importable yet. Each execution also releases a
+    # that of the first one loaded in the process (whose folder may be gone): it needs no
+    # file; seamujoco comes from the host's Python, of the version that built the FMU (no
+    # path of the building machine goes into an FMU). Each execution also releases a
     # reference to this module's dict that it never took (pythonfmu 0.7's findClass
     # decrements the borrowed PyModule_GetDict): hold() takes one for it, else the dict is
     # freed under the module and the process crashes when garbage is collected.
@@ -63,12 +67,18 @@ def _loader(model: str, fmi: int) -> str:
     # wants Fmi3Slave among the bases written on its line.
     slave = _SLAVES[model] if fmi == 2 else "EnvironmentSlave3"
     module = "slaves" if fmi == 2 else "fmi3"
+    import seamujoco
+
+    version = seamujoco.__version__
     head = (f'"""Loads seamujoco\'s {slave} as the FMU\'s slave class."""\n'
-            "import sys\nfrom pathlib import Path\n\n"
-            f"try:\n    import seamujoco.cosim.{module}\n"
-            "except ImportError:\n"
-            "    for _p in (Path(__file__).parent / 'python_path.txt').read_text().split():\n"
-            "        if _p not in sys.path:\n            sys.path.append(_p)\n\n")
+            f"try:\n    import seamujoco\n    import seamujoco.cosim.{module}\n"
+            "except ImportError as _missing:\n"
+            "    raise ImportError('this FMU runs in a Python with seamujoco "
+            f"{version} installed (pip install seamujoco=={version}); the host\\'s Python "
+            "cannot import it: ' + str(_missing)) from None\n"
+            f"if seamujoco.__version__ != {version!r}:\n"
+            "    raise ImportError('this FMU was built by seamujoco "
+            f"{version}; the host\\'s Python has ' + seamujoco.__version__)\n\n")
     if fmi == 3:
         return (head + "from pythonfmu3 import Fmi3Slave\n\n"
                 f"from seamujoco.cosim.fmi3 import {slave}\n\n\n"
@@ -78,19 +88,37 @@ def _loader(model: str, fmi: int) -> str:
             f"class {model}({slave}):\n    pass\n")
 
 
-def _python_path() -> str:
+def _documentation(model: str, kind: str) -> str:
+    """documentation/index.html: what the FMU is and what a host needs to run it."""
     import seamujoco
 
-    paths = [str(Path(seamujoco.__file__).resolve().parents[1]),
-             sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]]
-    return "\n".join(dict.fromkeys(paths)) + "\n"
+    version = seamujoco.__version__
+    return f"""<!DOCTYPE html>
+<html><head><meta charset="utf-8"><title>{model}</title></head><body>
+<h1>{model}: seamujoco's {kind} model</h1>
+<p>An FMI co-simulation FMU built by seamujoco {version}. Everything the model reads is in
+its <code>resources/</code> folder (its configuration, the environment's realisation or the
+scenario as run, and the files the scenario names under <code>resources/files/</code>).</p>
+<h2>What the host needs</h2>
+<ul>
+<li>Linux x86-64 (the binary is pythonfmu's runtime, <code>binaries/linux64</code>).</li>
+<li>A Python 3.11 or later in which <code>import seamujoco</code> gives version {version}
+(<code>pip install seamujoco=={version}</code>, which brings numpy, MuJoCo and the rest).
+A Python host (fmpy, libcosimpy, ecospy) uses its own interpreter: install seamujoco in
+the environment it runs in. A host that embeds Python uses the interpreter it embeds: set
+PYTHONPATH to the site-packages where seamujoco is installed. The FMU holds no path of
+the machine that built it; without seamujoco it fails at instantiation and says so.</li>
+</ul>
+</body></html>
+"""
 
 
-def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str], fmi: int = 2
-              ) -> Path:
+def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str], fmi: int = 2,
+              files: dict[str, Path] | None = None) -> Path:
     """Write the FMU of ``kind`` ("environment", "vessel", "lift") to ``out`` with
-    ``config`` (cosim.json) and ``payload`` (resource file name -> text), for FMI ``fmi``
-    (2, or 3 for the environment); returns it."""
+    ``config`` (cosim.json), ``payload`` (resource file name -> text) and ``files``
+    (resource file name -> a file copied in), for FMI ``fmi`` (2, or 3 for the
+    environment); returns it."""
     if fmi == 3 and kind != "environment":
         raise InputError(f"seamujoco fmu {kind}: FMI 3 is offered for the environment only")
     runtime = _runtime(fmi)
@@ -111,9 +139,11 @@ def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str], fmi: 
         (res / "cosim.json").write_text(json.dumps(config, indent=1, allow_nan=False))
         for name, text in payload.items():
             (res / name).write_text(text)
+        for name, source in (files or {}).items():
+            (res / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(source, res / name)
         (res / f"{model.lower()}.py").write_text(_loader(model, fmi))
         (res / "slavemodule.txt").write_text(model.lower())
-        (res / "python_path.txt").write_text(_python_path())
         shutil.copytree(runtime, res / runtime.name, ignore=shutil.ignore_patterns(
             "__pycache__", "resources", "tests", "pythonfmu-export"))
         if fmi == 3:
@@ -133,6 +163,7 @@ def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str], fmi: 
         with replacing(out, ".part") as tmp_out, \
                 zipfile.ZipFile(tmp_out, "w", zipfile.ZIP_DEFLATED) as fmu:
             fmu.writestr("modelDescription.xml", description)
+            fmu.writestr("documentation/index.html", _documentation(model, kind))
             fmu.write(binary, f"binaries/{platform}/{model}.so")
             for f in sorted(res.rglob("*")):
                 if f.is_file() and "__pycache__" not in f.parts:
@@ -189,8 +220,39 @@ def consumer_fmu(kind: str, sc, out: Path, components: int) -> Path:
     if not 0 <= components <= realised:
         raise InputError(f"--components = {components}: must be between 0 and the {realised} "
                          "components the scenario realises")
+    carried, files = _carried_files(sc)
     return build_fmu(kind, out, _consumer_config(sc, components),
-                     {"scenario.json": _scenario_text(sc)})
+                     {"scenario.json": _scenario_text(carried)}, files=files)
+
+
+def _carried_files(sc) -> tuple:
+    """The scenario with every file it names replaced by its copy in the FMU's resources
+    (``files/...``, relative: seamujoco.cosim.slaves resolves them there): the vessel's
+    database (the shipped one where the scenario names none), a mesh hull's mesh and the
+    payload's part meshes; and those copies (resource name -> source)."""
+    from seamujoco.hydro.vessel import default_database_path
+
+    files: dict[str, Path] = {}
+
+    def carry(path, stem: str) -> str:
+        source = Path(path)
+        name = f"files/{stem}{source.suffix}"
+        files[name] = source
+        return name
+
+    vessel = sc.vessel
+    database = vessel.database or default_database_path(vessel.hull)
+    update = {}
+    if database is not None:
+        update["database"] = carry(database, "hydro")
+    if vessel.mesh_file is not None:
+        update["mesh_file"] = carry(vessel.mesh_file, "hull")
+    sc = sc.model_copy(update={"vessel": vessel.model_copy(update=update)})
+    if sc.payload.parts:
+        parts = [part.model_copy(update={"file": carry(part.file, f"part_{i}")})
+                 if part.file else part for i, part in enumerate(sc.payload.parts)]
+        sc = sc.model_copy(update={"payload": sc.payload.model_copy(update={"parts": parts})})
+    return sc, files
 
 
 # the system: which environment point serves which consumer's flow

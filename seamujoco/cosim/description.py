@@ -89,7 +89,7 @@ def _groups(slave) -> dict[str, list[str]]:
 def write_osp_model_description(slave, path: Path) -> None:
     """The OspModelDescription.xml of an FMI 2 slave: its variable groups (``_groups``)."""
     root = Element("OspModelDescription", {
-        "xmlns": "https://open-simulation-platform.com/OspModelDescription/1.0.0",
+        "xmlns": "https://open-simulation-platform.com/OspModelDescription/1.0.1",
         "version": "1.0"})
     node = SubElement(root, "VariableGroups")
     groups = _groups(slave)

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, String
+from pythonfmu.enums import Fmi2Status
 
 from seamujoco.cosim import ports
 
@@ -29,6 +30,19 @@ _CONSTANT_NAMES = tuple(c[0] for c in ports.CONSTANTS)
 
 
 _HELD: list[dict] = []
+
+
+def internal_steps(step_size: float, timestep: float) -> int:
+    """The model's time steps in a communication step of ``step_size`` (s): a whole number
+    of ``timestep`` (to 1e-9 of it), at least one; else ValueError saying both (the FMUs
+    declare canHandleVariableCommunicationStepSize, and a step they cannot take exactly is
+    refused, never rounded: 0.0075 s at 0.005 s ran the vessel's clock a third fast)."""
+    count = step_size / timestep
+    steps = round(count)
+    if steps < 1 or abs(count - steps) > 1e-9 * max(1.0, count):
+        raise ValueError(f"communication step {step_size!r} s: must be a whole multiple of the "
+                         f"model's time step solver.timestep_s = {timestep!r} s")
+    return steps
 
 
 def hold(namespace: dict) -> None:
@@ -281,9 +295,21 @@ _CRANE_LOAD_TEXT = ("force of the lifting equipment on the vessel at the crane b
 
 
 def _scenario(resources) -> object:
+    """The scenario the FMU carries, the files it names (``files/...``, relative) found in
+    its resources (seamujoco.cosim.build._carried_files)."""
     from seamujoco.scenario.schema import Scenario
 
-    return Scenario.model_validate(json.loads((Path(resources) / "scenario.json").read_text()))
+    data = json.loads((Path(resources) / "scenario.json").read_text())
+
+    def anchor(table: dict, key: str) -> None:
+        if isinstance(table.get(key), str) and not Path(table[key]).is_absolute():
+            table[key] = str(Path(resources) / table[key])
+
+    anchor(data.setdefault("vessel", {}), "database")
+    anchor(data["vessel"], "mesh_file")
+    for part in data.get("payload", {}).get("parts") or []:
+        anchor(part, "file")
+    return Scenario.model_validate(data)
 
 
 class VesselSlave(_EnvironmentConsumer):
@@ -321,6 +347,7 @@ class VesselSlave(_EnvironmentConsumer):
         """Before the model is built (at the first step): O at rest at its initial position
         and heading on the calm waterline, and the query points."""
         sc = _scenario(self.resources)
+        self.timestep = sc.solver.timestep_s
         x0, y0 = sc.vessel.initial_position_m
         half = 0.5 * sc.vessel.initial_heading_rad
         for name, value in zip(MOTION[:7], (x0, y0, 0.0, math.cos(half), 0.0, 0.0,
@@ -346,6 +373,11 @@ class VesselSlave(_EnvironmentConsumer):
         self._k = 0
 
     def do_step(self, current_time, step_size):
+        try:
+            steps = internal_steps(step_size, self.timestep)
+        except ValueError as exc:  # refused in one line: pythonfmu returns fmi2Discard
+            self.log(str(exc), Fmi2Status.error)
+            return False
         if self.sim is None:
             self._build()
         sim = self.sim
@@ -357,7 +389,6 @@ class VesselSlave(_EnvironmentConsumer):
         base = sim.data.site_xpos[self._base]
         moment = load[3:] + np.cross(base - sim.position(), load[:3])
         sim.external[:3], sim.external[3:] = load[:3], moment
-        steps = round(step_size / sim.model.opt.timestep)
         for _ in range(steps):
             self.dp.step(self._k)
             self._k += 1
@@ -437,11 +468,17 @@ class LiftSlave(_EnvironmentConsumer):
             self._real_port(name, _OUT, unit, text)
         self.time = 0.0
         self.lift = None
+        self.timestep = _scenario(self.resources).solver.timestep_s
 
     def setup_experiment(self, start_time, stop_time, tolerance):
         self.time = float(start_time)
 
     def do_step(self, current_time, step_size):
+        try:
+            internal_steps(step_size, self.timestep)
+        except ValueError as exc:
+            self.log(str(exc), Fmi2Status.error)
+            return False
         if self.lift is None:  # at the first step, with the inputs passed on at initialisation
             from seamujoco.cosim.split import DrivenLift
 

@@ -1,0 +1,121 @@
+"""FMUs that travel (issue 32): every file a model needs in its resources, no path of the
+machine that built it, a documentation of what the host needs; a communication step the
+model cannot take exactly refused in one line; the OSP model description of 1.0.1."""
+
+import sys
+import zipfile
+from pathlib import Path
+from xml.etree import ElementTree
+
+import pytest
+
+from seamujoco import load_scenario
+from seamujoco.cosim import build, slaves
+
+ROOT = Path(__file__).resolve().parents[2]
+QUICK = ROOT / "scenarios" / "quick.toml"
+
+
+@pytest.fixture(scope="module")
+def system_folder(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("travel")
+    build.system(load_scenario(QUICK), folder)
+    return folder
+
+
+def _machine_paths() -> list[bytes]:
+    """Paths of this machine an FMU must not hold: the checkout, the Python environments."""
+    import seamujoco
+
+    found = {str(ROOT), str(Path(seamujoco.__file__).resolve().parents[1]), sys.prefix,
+             sys.base_prefix, sys.exec_prefix}
+    return [p.encode() for p in found if len(p) > 4]
+
+
+@pytest.mark.parametrize("name", ["environment", "vessel", "lift"])
+def test_an_fmu_holds_no_path_of_the_machine_that_built_it(system_folder, name):
+    with zipfile.ZipFile(system_folder / f"{name}.fmu") as fmu:
+        for entry in fmu.namelist():
+            content = fmu.read(entry)
+            for path in _machine_paths():
+                assert path not in content, f"{entry} holds {path.decode()}"
+        assert "resources/python_path.txt" not in fmu.namelist()
+        page = fmu.read("documentation/index.html").decode()
+    import seamujoco
+
+    assert f"seamujoco=={seamujoco.__version__}" in page and "PYTHONPATH" in page
+
+
+def test_the_vessel_fmu_carries_its_database_and_reads_it_there(system_folder, tmp_path,
+                                                              monkeypatch):
+    """The vessel FMU unpacked elsewhere, the checkout's assets out of reach
+    (SEAMUJOCO_ASSETS at an empty folder): its scenario names the database in its own
+    resources, byte for byte the shipped one, and the vessel loads from it."""
+    from seamujoco.hydro.vessel import default_database_path, vessel_data
+
+    shipped = default_database_path("box").read_bytes()
+    unpacked = tmp_path / "vessel"
+    with zipfile.ZipFile(system_folder / "vessel.fmu") as fmu:
+        fmu.extractall(unpacked)
+    resources = unpacked / "resources"
+    assert (resources / "files" / "hydro.nc").read_bytes() == shipped
+    monkeypatch.setenv("SEAMUJOCO_ASSETS", str(tmp_path / "no_assets"))
+    sc = slaves._scenario(resources)
+    assert Path(sc.vessel.database) == resources / "files" / "hydro.nc"
+    data = vessel_data(sc.vessel, sc.constants.rho_water, sc.constants.g,
+                       sc.sea.water_depth_m)
+    assert data.database is not None and len(data.database.omega) > 10
+
+
+def test_a_mesh_hull_and_mesh_parts_travel_with_the_fmu(tmp_path):
+    """A scenario whose hull and payload part are mesh files: both copied into the lift
+    FMU's resources and named there relative to them."""
+    sc = load_scenario(ROOT / "scenarios" / "construction_vessel.toml")
+    part = tmp_path / "block.stl"
+    import trimesh
+
+    trimesh.creation.box(extents=(1.0, 1.0, 1.0)).export(part)
+    sc = sc.model_copy(update={"payload": sc.payload.model_validate({
+        "mass_kg": 5000.0, "parts": [{"shape": "mesh", "file": str(part)}]})})
+    carried, files = build._carried_files(sc)
+    assert carried.vessel.mesh_file == "files/hull.obj"
+    assert carried.vessel.database == "files/hydro.nc"
+    assert carried.payload.parts[0].file == "files/part_0.stl"
+    assert files["files/part_0.stl"] == part
+    assert Path(files["files/hull.obj"]).read_bytes() == (
+        ROOT / "assets" / "vessels" / "construction_vessel.obj").read_bytes()
+
+
+@pytest.mark.parametrize("kind", ["vessel", "lift"])
+@pytest.mark.parametrize("step", [0.0075, 0.002, 0.0])
+def test_a_step_the_model_cannot_take_exactly_is_refused_in_one_line(system_folder, tmp_path,
+                                                                     kind, step):
+    """0.0075 s (1.5 of the model's 0.005 s steps: it ran the vessel's clock 33 % fast) and
+    0.002 s (none: it reported "completed" with the vessel frozen) are refused: do_step
+    returns False (pythonfmu: fmi2Discard) having logged one error line that names both
+    steps; 0.01 s gives two steps."""
+    unpacked = tmp_path / kind
+    with zipfile.ZipFile(system_folder / f"{kind}.fmu") as fmu:
+        fmu.extractall(unpacked)
+    cls = slaves.VesselSlave if kind == "vessel" else slaves.LiftSlave
+    slave = cls(instance_name="t", resources=str(unpacked / "resources"))
+    assert slave.do_step(0.0, step) is False
+    messages = [m.msg for m in slave.log_queue]
+    assert len(messages) == 1 and "\n" not in messages[0]
+    assert f"{step!r} s" in messages[0] and "solver.timestep_s = 0.005 s" in messages[0]
+    assert slaves.internal_steps(0.01, 0.005) == 2
+
+
+def test_the_osp_model_descriptions_are_of_version_1_0_1(system_folder):
+    """osp-validator from 0.14 reads OspModelDescription 1.0.1: its namespace, and every
+    variable a group names is one of the FMU's."""
+    for name, model in (("environment", "SeamujocoEnvironment"), ("vessel", "SeamujocoVessel"),
+                        ("lift", "SeamujocoLift")):
+        root = ElementTree.parse(system_folder / f"{model}_OspModelDescription.xml").getroot()
+        assert root.tag == ("{https://open-simulation-platform.com/OspModelDescription/1.0.1}"
+                            "OspModelDescription")
+        with zipfile.ZipFile(system_folder / f"{name}.fmu") as fmu:
+            described = ElementTree.fromstring(fmu.read("modelDescription.xml"))
+        variables = {v.get("name") for v in described.iter("ScalarVariable")}
+        refs = {v.get("ref") for v in root.iter() if v.tag.endswith("}Variable")}
+        assert refs and refs <= variables
