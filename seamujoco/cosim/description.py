@@ -18,9 +18,14 @@ def fmi2_model_description(slave, model: str) -> bytes:
     description; outputs listed in Outputs and InitialUnknowns."""
     from pythonfmu import Fmi2Causality
 
+    import seamujoco
+
+    # FMI 2 has no field naming the execution tool: the description says it
+    tool = (f"; needs its execution tool, a Python with seamujoco {seamujoco.__version__} "
+            "(documentation/index.html)")
     root = Element("fmiModelDescription", {
         "fmiVersion": "2.0", "modelName": model, "guid": "{" + str(uuid.uuid4()) + "}",
-        "description": type(slave).description, "author": "seamujoco",
+        "description": type(slave).description + tool, "author": "seamujoco",
         "generationTool": "seamujoco fmu (pythonfmu runtime)",
         "variableNamingConvention": "structured", "numberOfEventIndicators": "0"})
     SubElement(root, "CoSimulation", {

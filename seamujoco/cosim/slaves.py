@@ -166,6 +166,16 @@ class _EnvironmentConsumer(_PortSlave):
         self._flow_names = {p: tuple(tuple(f"{p}.{q}_{a}" for a in ports.AXES)
                                      for q in ("current", "wind")) for p in flow_points}
 
+    def missing_inputs(self) -> str | None:
+        """A line naming the environment's constants that have not been received (zero: not
+        connected, or not set before this step), None when all are there."""
+        missing = [n for n, v in zip(_CONSTANT_NAMES, self.values(_CONSTANT_NAMES), strict=True)
+                   if n != "nu_water" and not v > 0.0]
+        if not missing:
+            return None
+        return (f"received {', '.join(f'{n} = 0' for n in missing)}: connect the environment's "
+                "constants to this model and set them before its first step")
+
     def _received_content(self) -> tuple:
         k = min(self.components, self._integers[self.vr["wave_count"]])
         fields = {f: self.values(names)[:k] for f, names in self._wave_names.items()}
@@ -379,6 +389,10 @@ class VesselSlave(_EnvironmentConsumer):
             self.log(str(exc), Fmi2Status.error)
             return False
         if self.sim is None:
+            missing = self.missing_inputs()
+            if missing is not None:  # a clear line, not a division by a zero density
+                self.log(missing, Fmi2Status.error)
+                return False
             self._build()
         sim = self.sim
         self.check_received()
@@ -480,6 +494,10 @@ class LiftSlave(_EnvironmentConsumer):
             self.log(str(exc), Fmi2Status.error)
             return False
         if self.lift is None:  # at the first step, with the inputs passed on at initialisation
+            missing = self.missing_inputs()
+            if missing is not None:
+                self.log(missing, Fmi2Status.error)
+                return False
             from seamujoco.cosim.split import DrivenLift
 
             self.lift = DrivenLift(_scenario(self.resources),

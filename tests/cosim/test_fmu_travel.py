@@ -119,3 +119,27 @@ def test_the_osp_model_descriptions_are_of_version_1_0_1(system_folder):
         variables = {v.get("name") for v in described.iter("ScalarVariable")}
         refs = {v.get("ref") for v in root.iter() if v.tag.endswith("}Variable")}
         assert refs and refs <= variables
+
+
+@pytest.mark.parametrize("kind", ["vessel", "lift"])
+def test_a_consumer_stepped_without_its_constants_says_so(system_folder, tmp_path, kind):
+    """A master that has not set the environment's constants by the first step (fmpy's SSP
+    master sets inputs only then; an unconnected port stays 0) gets one logged line naming
+    them, and do_step False, not a division by a zero density."""
+    unpacked = tmp_path / kind
+    with zipfile.ZipFile(system_folder / f"{kind}.fmu") as fmu:
+        fmu.extractall(unpacked)
+    cls = slaves.VesselSlave if kind == "vessel" else slaves.LiftSlave
+    slave = cls(instance_name="t", resources=str(unpacked / "resources"))
+    assert slave.do_step(0.0, 0.01) is False
+    (message,) = [m.msg for m in slave.log_queue]
+    assert "g = 0" in message and "rho_water = 0" in message and "\n" not in message
+
+
+def test_the_model_description_names_its_execution_tool(system_folder):
+    import seamujoco
+
+    with zipfile.ZipFile(system_folder / "vessel.fmu") as fmu:
+        described = ElementTree.fromstring(fmu.read("modelDescription.xml"))
+    assert described.find("CoSimulation").get("needsExecutionTool") == "true"
+    assert f"seamujoco {seamujoco.__version__}" in described.get("description")
