@@ -295,6 +295,22 @@ def system(sc, folder: Path, step: float = 0.01) -> Path:
     return folder / "OspSystemStructure.xml"
 
 
+def system_group_connections() -> list[tuple[str, str, str, str]]:
+    """The connections of :func:`system` as OSP VariableGroupConnections (source simulator,
+    group, target simulator, group; seamujoco.cosim.description._groups), each group pairing
+    its members in order: what a libcosim user writes instead of the hundreds of variable
+    connections."""
+    out = []
+    for model in ("vessel", "lift"):
+        out += [("environment", g, model, g) for g in ("constants", "wave_count", "waves")]
+        for p, (owner, flow) in SYSTEM_POINTS.items():
+            if owner == model:
+                out.append((model, f"{flow}.position", "environment", f"point_{p}.position"))
+                out.append(("environment", f"point_{p}.flow", model, f"{flow}.flow"))
+    return [*out, ("vessel", "vessel", "lift", "vessel"),
+            ("lift", "crane_load", "vessel", "crane_load")]
+
+
 def environment_connections(env: str, model: str, count: int,
                             points: dict[int, str]) -> list[tuple[str, str, str, str]]:
     """Connections from the environment to a consumer: constants, depth, the component
@@ -313,10 +329,11 @@ def environment_connections(env: str, model: str, count: int,
 
 
 def write_structure(path: Path, simulators: dict[str, str], connections, step: float,
-                    initial_values: dict | None = None) -> None:
+                    initial_values: dict | None = None, group_connections=()) -> None:
     """OspSystemStructure.xml: simulators (name -> FMU file relative to the folder), the
-    connections (source, variable, target, variable; of any type), Real initial values
-    (simulator -> variable -> value), the base step."""
+    connections (source, variable, target, variable; of any type) and group connections
+    (source, group, target, group), Real initial values (simulator -> variable -> value),
+    the base step."""
     ns = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
     root = Element("OspSystemStructure", {"xmlns": ns, "version": "0.1"})
     SubElement(root, "StartTime").text = "0.0"
@@ -336,6 +353,10 @@ def write_structure(path: Path, simulators: dict[str, str], connections, step: f
         c = SubElement(conns, "VariableConnection")
         SubElement(c, "Variable", {"simulator": a, "name": va})
         SubElement(c, "Variable", {"simulator": b, "name": vb})
+    for a, ga, b, gb in group_connections:
+        c = SubElement(conns, "VariableGroupConnection")
+        SubElement(c, "VariableGroup", {"simulator": a, "name": ga})
+        SubElement(c, "VariableGroup", {"simulator": b, "name": gb})
     write_xml(path, root)
 
 

@@ -55,12 +55,21 @@ def fmi2_model_description(slave, model: str) -> bytes:
         if kind == "Real":
             typed["unit"] = slave.units[var.value_reference]
         SubElement(node, kind, typed)
+    # every output's direct dependencies declared ("" none: a state output), so that a host
+    # sees no algebraic loop where there is none
+    indices = {var.name: i for i, var in enumerate(slave.vars.values(), start=1)}
+    names = {i: name for name, i in indices.items()}
+    depends = output_dependencies(slave)
     structure = SubElement(root, "ModelStructure")
     out_node = SubElement(structure, "Outputs")
     init_node = SubElement(structure, "InitialUnknowns")
     for index in outputs:
-        SubElement(out_node, "Unknown", {"index": str(index)})
-        SubElement(init_node, "Unknown", {"index": str(index)})
+        inputs = [str(indices[n]) for n in depends.get(names[index], [])]
+        attrib = {"index": str(index), "dependencies": " ".join(inputs)}
+        if inputs:
+            attrib["dependenciesKind"] = " ".join(["dependent"] * len(inputs))
+        SubElement(out_node, "Unknown", attrib)
+        SubElement(init_node, "Unknown", dict(attrib))
     return parseString(tostring(root, "UTF-8")).toprettyxml(encoding="UTF-8")
 
 
@@ -73,22 +82,55 @@ def unit_definitions(root: Element, names) -> None:
         SubElement(unit, "BaseUnit", {k: str(v) for k, v in ports.UNITS[name].items()})
 
 
+FLOW_FIELDS = ("current_x", "current_y", "current_z", "wind_x", "wind_y", "wind_z")
+"""A query point's flow, in the order both sides' flow groups list it."""
+
+
 def _groups(slave) -> dict[str, list[str]]:
-    """OSP variable groups: the wave components (one group each, inside "waves"), the
-    constants, and each query point's position and flow."""
+    """OSP variable groups, each of one causality and listed in the same order on the
+    environment and its consumers, so that a VariableGroupConnection pairs them member by
+    member: the constants, ``wave_count``, the wave components (one group each, inside
+    "waves"), each query point's position and flow apart (and the environment's elevation
+    there), and the vessel's motion, the crane load and the lift's channels."""
     names = [v.name for v in slave.vars.values()]
+    present = set(names)
     groups: dict[str, list[str]] = {}
-    constants = [n for n in names
-                 if n in {c[0] for c in (*ports.CONSTANTS, *ports.SEA_SCALARS)}]
+    constants = [n for n, _u, _t in (*ports.CONSTANTS, *ports.SEA_SCALARS) if n in present]
     if constants:
         groups["constants"] = constants
-    for name in names:
-        head = name.split(".")[0]
-        if "." in name and (head.startswith(("wave_", "point_")) or head in (
-                "hull_current", "hull_wind", "payload_flow", "vessel", "crane_load",
-                "crane_base", "payload", "crane_tip", "dp")):
-            groups.setdefault(head, []).append(name)
+    if "wave_count" in present:
+        groups["wave_count"] = ["wave_count"]
+    heads = list(dict.fromkeys(n.split(".")[0] for n in names if "." in n))
+    for head in heads:
+        if head.startswith("wave_"):
+            groups[head] = [n for n in names if n.split(".")[0] == head]
+        elif head.startswith("point_") or head in ("hull_current", "hull_wind", "payload_flow"):
+            groups[f"{head}.position"] = [f"{head}.{a}" for a in ports.AXES]
+            groups[f"{head}.flow"] = [f"{head}.{f}" for f in FLOW_FIELDS]
+            if f"{head}.elevation" in present:
+                groups[f"{head}.elevation"] = [f"{head}.elevation"]
+        elif head in ("vessel", "crane_load", "crane_base", "payload", "crane_tip", "dp"):
+            groups[head] = [n for n in names if n.split(".")[0] == head]
     return groups
+
+
+def _is_wave(group: str) -> bool:
+    """A wave component's group, wave_<k> (not wave_count)."""
+    return group.startswith("wave_") and group[5:].isdigit()
+
+
+def output_dependencies(slave) -> dict[str, list[str]]:
+    """The inputs each output depends on directly within a communication point (FMI 2's
+    ModelStructure dependencies): the environment's flow and elevation at a query point on
+    that point's position; every other output on the model's state alone (computed at the
+    end of a step), so none."""
+    names = [v.name for v in slave.vars.values()]
+    out: dict[str, list[str]] = {}
+    for name in names:
+        head, _, field = name.partition(".")
+        if head.startswith("point_") and field in (*FLOW_FIELDS, "elevation"):
+            out[name] = [f"{head}.{a}" for a in ports.AXES]
+    return out
 
 
 def write_osp_model_description(slave, path: Path) -> None:
@@ -98,7 +140,7 @@ def write_osp_model_description(slave, path: Path) -> None:
         "version": "1.0"})
     node = SubElement(root, "VariableGroups")
     groups = _groups(slave)
-    waves = [g for g in groups if g.startswith("wave_")]
+    waves = [g for g in groups if _is_wave(g)]
     if waves:
         all_waves = SubElement(node, "Generic", {"name": "waves"})
         for g in waves:
@@ -106,7 +148,7 @@ def write_osp_model_description(slave, path: Path) -> None:
             for v in groups[g]:
                 SubElement(wave, "Variable", {"ref": v})
     for g, members in groups.items():
-        if g.startswith("wave_"):
+        if _is_wave(g):
             continue
         group = SubElement(node, "Generic", {"name": g})
         for v in members:

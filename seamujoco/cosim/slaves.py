@@ -279,6 +279,19 @@ class EnvironmentSlave(ports.EnvironmentClock, _PortSlave):
 
     def _evaluate(self, t: float) -> None:
         self._real[self._outputs] = ports.point_flow(self.env, self._real[self._inputs], t)
+        self._moved = False
+
+    def set_real(self, vrs, values):
+        """Inputs set; a query point moved makes its outputs due at the current time (they
+        depend on its position directly, as the model description declares): computed
+        when next read, so that a master's usual set, step, get costs no extra evaluation."""
+        super().set_real(vrs, values)
+        self._moved = True
+
+    def get_real(self, vrs):
+        if self._moved:
+            self._evaluate(self.time)
+        return super().get_real(vrs)
 
     def setup_experiment(self, start_time, stop_time, tolerance):
         self.time = float(start_time)

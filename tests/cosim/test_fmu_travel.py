@@ -143,3 +143,97 @@ def test_the_model_description_names_its_execution_tool(system_folder):
         described = ElementTree.fromstring(fmu.read("modelDescription.xml"))
     assert described.find("CoSimulation").get("needsExecutionTool") == "true"
     assert f"seamujoco {seamujoco.__version__}" in described.get("description")
+
+
+def _described(system_folder, name):
+    with zipfile.ZipFile(system_folder / f"{name}.fmu") as fmu:
+        root = ElementTree.fromstring(fmu.read("modelDescription.xml"))
+    variables = list(root.iter("ScalarVariable"))
+    return root, {i: v for i, v in enumerate(variables, start=1)}
+
+
+@pytest.mark.parametrize("name", ["environment", "vessel", "lift"])
+def test_every_output_declares_its_dependencies(system_folder, name):
+    """ModelStructure: every output says which inputs it depends on directly: the
+    environment's flow and elevation at a query point on that point's position (x, y, z),
+    every other output (a state's, computed at the end of a step) on none, so that a host
+    finds no algebraic loop where there is none."""
+    root, by_index = _described(system_folder, name)
+    index = {v.get("name"): i for i, v in by_index.items()}
+    unknowns = list(root.find("ModelStructure/Outputs"))
+    assert len(unknowns) == sum(v.get("causality") == "output" for v in by_index.values())
+    for unknown in unknowns:
+        output = by_index[int(unknown.get("index"))].get("name")
+        listed = {by_index[int(i)].get("name") for i in unknown.get("dependencies").split()}
+        head, _, field = output.partition(".")
+        if name == "environment" and head.startswith("point_") and field not in ("x", "y", "z"):
+            assert listed == {f"{head}.x", f"{head}.y", f"{head}.z"}
+            assert all(by_index[index[n]].get("causality") == "input" for n in listed)
+        else:
+            assert listed == set()
+
+
+def test_the_environment_answers_a_moved_point_before_the_next_step(system_folder, tmp_path):
+    """Its point outputs depend on the point's position directly: set a position, read
+    the flow and elevation there at once (no step), equal to Environment's at that point
+    and time (1e-12)."""
+    import numpy as np
+
+    from seamujoco import Environment
+
+    unpacked = tmp_path / "environment"
+    with zipfile.ZipFile(system_folder / "environment.fmu") as fmu:
+        fmu.extractall(unpacked)
+    slave = slaves.EnvironmentSlave(instance_name="t", resources=str(unpacked / "resources"))
+    slave.setup_experiment(0.0, None, None)
+    slave.exit_initialization_mode()
+    assert slave.do_step(0.0, 0.5)
+    point = [slave.vr[f"point_1.{a}"] for a in "xyz"]
+    slave.set_real(point, [7.0, -3.0, -2.0])
+    elevation, current_x = slave.get_real([slave.vr["point_1.elevation"],
+                                           slave.vr["point_1.current_x"]])
+    env = Environment.from_json((unpacked / "resources" / "environment.json").read_text())
+    assert elevation == pytest.approx(float(env.elevation(np.array([7.0]), np.array([-3.0]),
+                                                          0.5)[0]), abs=1e-12)
+    current = env.current_velocity(np.array([[7.0, -3.0, -2.0]]))
+    assert current_x == pytest.approx(float(np.asarray(current).reshape(-1, 3)[0, 0]),
+                                      abs=1e-12)
+
+
+def test_every_group_is_connectable_by_a_variable_group_connection(system_folder, tmp_path):
+    """The system written with VariableGroupConnections (constants, wave_count, waves, each
+    query point's position and flow, the vessel's motion, the crane load) instead of its
+    variable connections: OSP cosim (libcosimpy) accepts every one, pairing the groups'
+    members in order, and the lift's wire tension over 0.3 s is the same to the bit."""
+    import shutil
+
+    import numpy as np
+
+    pytest.importorskip("libcosimpy")
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
+
+    folder = tmp_path / "groups"
+    shutil.copytree(system_folder, folder)
+    structure = folder / "OspSystemStructure.xml"
+    grouped = folder / "GroupSystemStructure.xml"
+    build.write_structure(grouped, {"environment": "environment.fmu", "vessel": "vessel.fmu",
+                                    "lift": "lift.fmu"}, [], 0.01,
+                          group_connections=build.system_group_connections())
+
+    def tensions(path):
+        execution = CosimExecution.from_osp_config_file(str(path))
+        observer = CosimObserver.create_last_value()
+        execution.add_observer(observer)
+        lift = execution.slave_index_from_instance_name("lift")
+        variables = {v.name.decode(): v.reference for v in execution.slave_variables(lift)}
+        out = []
+        for _ in range(30):
+            assert execution.step()
+            out.append(observer.last_real_values(lift, [variables["wire_tension"]])[0])
+        return np.array(out)
+
+    by_variables = tensions(structure)
+    by_groups = tensions(grouped)
+    assert by_variables.min() > 0.0
+    np.testing.assert_array_equal(by_groups, by_variables)
