@@ -21,6 +21,7 @@ from __future__ import annotations
 import json
 import math
 import shutil
+import sysconfig
 import tempfile
 import zipfile
 from pathlib import Path
@@ -88,6 +89,32 @@ def _loader(model: str, fmi: int) -> str:
             f"class {model}({slave}):\n    pass\n")
 
 
+def _loader_binary(folder: Path) -> Path | None:
+    """seamujoco's FMI 2 binary (fmi2_shim.c: it loads the Python runtime and pythonfmu's
+    binary, so that a host that is not Python can load the FMU), compiled into ``folder``
+    with the system's C compiler; None where there is none (the FMU then has pythonfmu's
+    binary alone, which only a Python host loads)."""
+    import subprocess
+
+    configured = (sysconfig.get_config_var("CC") or "cc").split()[0]
+    compiler = shutil.which(configured) or shutil.which("cc")
+    if compiler is None:
+        return None
+    version = sysconfig.get_config_var("LDVERSION") or sysconfig.get_python_version()
+    soname = sysconfig.get_config_var("INSTSONAME") or ""
+    if not soname.endswith(".so.1.0"):  # a static Python's: the shared library's usual name
+        soname = f"libpython{version}.so.1.0"
+    out = folder / "seamujoco-fmi2.so"
+    source = Path(__file__).with_name("fmi2_shim.c")
+    result = subprocess.run([compiler, "-shared", "-fPIC", "-O2", f'-DPYTHON_SONAME="{soname}"',
+                             "-o", str(out), str(source), "-ldl"], capture_output=True,
+                            text=True)
+    if result.returncode != 0:
+        raise InputError(f"seamujoco fmu: the C compiler {compiler} failed on {source.name}: "
+                         + " ".join(result.stderr.split())[:300])
+    return out
+
+
 def _documentation(model: str, kind: str) -> str:
     """documentation/index.html: what the FMU is and what a host needs to run it."""
     import seamujoco
@@ -101,7 +128,13 @@ its <code>resources/</code> folder (its configuration, the environment's realisa
 scenario as run, and the files the scenario names under <code>resources/files/</code>).</p>
 <h2>What the host needs</h2>
 <ul>
-<li>Linux x86-64 (the binary is pythonfmu's runtime, <code>binaries/linux64</code>).</li>
+<li>Linux x86-64. <code>binaries/linux64/{model}.so</code> needs only libdl: on the first
+FMI call it makes the Python runtime global (the host's own where the host is Python; else
+the libpython named by <code>SEAMUJOCO_LIBPYTHON</code>, or by its soname on the library
+path, <code>LD_LIBRARY_PATH</code>) and loads pythonfmu's runtime beside it, so C and C++
+hosts load the FMU too. The Python it starts there finds its standard library by
+<code>PYTHONHOME</code> (that Python's prefix; else by the <code>python3</code> first on
+<code>PATH</code>) and seamujoco by <code>PYTHONPATH</code>.</li>
 <li>A Python 3.11 or later in which <code>import seamujoco</code> gives version {version}
 (<code>pip install seamujoco=={version}</code>, which brings numpy, MuJoCo and the rest).
 A Python host (fmpy, libcosimpy, ecospy) uses its own interpreter: install seamujoco in
@@ -160,11 +193,16 @@ def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str], fmi: 
             description = fmi2_model_description(slave, model)
             platform = "linux64"
         binary = next((runtime / "resources" / "binaries" / platform).glob("*.so"))
+        loader = _loader_binary(Path(tmp)) if fmi == 2 else None
         with replacing(out, ".part") as tmp_out, \
                 zipfile.ZipFile(tmp_out, "w", zipfile.ZIP_DEFLATED) as fmu:
             fmu.writestr("modelDescription.xml", description)
             fmu.writestr("documentation/index.html", _documentation(model, kind))
-            fmu.write(binary, f"binaries/{platform}/{model}.so")
+            if loader is not None:  # ours in front, pythonfmu's beside it
+                fmu.write(loader, f"binaries/{platform}/{model}.so")
+                fmu.write(binary, f"binaries/{platform}/pythonfmu-export.so")
+            else:
+                fmu.write(binary, f"binaries/{platform}/{model}.so")
             for f in sorted(res.rglob("*")):
                 if f.is_file() and "__pycache__" not in f.parts:
                     fmu.write(f, (Path("resources") / f.relative_to(res)).as_posix())

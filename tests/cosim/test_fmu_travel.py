@@ -237,3 +237,125 @@ def test_every_group_is_connectable_by_a_variable_group_connection(system_folder
     by_groups = tensions(grouped)
     assert by_variables.min() > 0.0
     np.testing.assert_array_equal(by_groups, by_variables)
+
+
+C_HOST = r"""
+/* A plain C master: loads an FMU's binary with RTLD_NOW (every symbol resolved), sets
+   point 1's position, initialises, steps once and prints the reals asked for. */
+#include <dlfcn.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+typedef void (*logger_t)(void*, const char*, int, const char*, const char*, ...);
+typedef struct {
+    logger_t logger;
+    void* (*allocate)(size_t, size_t);
+    void (*release)(void*);
+    void (*step_finished)(void*, int);
+    void* environment;
+} callbacks_t;
+
+static void logger(void* env, const char* name, int status, const char* category,
+                   const char* message, ...)
+{
+    va_list args;
+    va_start(args, message);
+    fprintf(stderr, "[%s %d %s] ", name, status, category);
+    vfprintf(stderr, message, args);
+    fprintf(stderr, "\n");
+    va_end(args);
+}
+
+int main(int argc, char** argv)
+{
+    /* argv: binary, resources URI, vr x, vr y, vr z, x, y, z, t, vr out... */
+    void* fmu = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    if (fmu == NULL) {
+        printf("dlopen failed: %s\n", dlerror());
+        return 3;
+    }
+    void* (*instantiate)(const char*, int, const char*, const char*, const callbacks_t*, int,
+                         int) = dlsym(fmu, "fmi2Instantiate");
+    int (*setup)(void*, int, double, double, int, double) = dlsym(fmu, "fmi2SetupExperiment");
+    int (*enter)(void*) = dlsym(fmu, "fmi2EnterInitializationMode");
+    int (*leave)(void*) = dlsym(fmu, "fmi2ExitInitializationMode");
+    int (*set_real)(void*, const unsigned*, size_t, const double*) = dlsym(fmu, "fmi2SetReal");
+    int (*get_real)(void*, const unsigned*, size_t, double*) = dlsym(fmu, "fmi2GetReal");
+    int (*do_step)(void*, double, double, int) = dlsym(fmu, "fmi2DoStep");
+    void (*free_instance)(void*) = dlsym(fmu, "fmi2FreeInstance");
+    callbacks_t callbacks = {logger, calloc, free, NULL, NULL};
+    void* c = instantiate("host", 1, "", argv[2], &callbacks, 0, 0);
+    if (c == NULL) {
+        printf("instantiate failed\n");
+        return 4;
+    }
+    unsigned point[3] = {atoi(argv[3]), atoi(argv[4]), atoi(argv[5])};
+    double where[3] = {atof(argv[6]), atof(argv[7]), atof(argv[8])};
+    double t = atof(argv[9]);
+    if (setup(c, 0, 0.0, 0.0, 0, 0.0) || enter(c) || set_real(c, point, 3, where) || leave(c)
+        || do_step(c, 0.0, t, 1)) {
+        printf("a call failed\n");
+        return 5;
+    }
+    for (int i = 10; i < argc; i++) {
+        unsigned vr = atoi(argv[i]);
+        double value;
+        get_real(c, &vr, 1, &value);
+        printf("%.17g\n", value);
+    }
+    free_instance(c);
+    return 0;
+}
+"""
+
+
+def test_a_c_host_steps_the_environment_fmu(system_folder, tmp_path):
+    """A master written in C, compiled here: pythonfmu's own binary does not load in it
+    (RTLD_NOW: the Python C API is left to the host); the FMU's binary does, with the
+    libpython named by SEAMUJOCO_LIBPYTHON, its PYTHONHOME and seamujoco on PYTHONPATH as
+    its documentation says. Point 1 set at (12, -5, -3), one 0.7 s step: the elevation and the current there
+    equal Environment's (1e-12)."""
+    import shutil
+    import subprocess
+    import sysconfig
+
+    import numpy as np
+
+    import seamujoco
+    from seamujoco import Environment
+
+    compiler = shutil.which("cc") or shutil.which("gcc")
+    if compiler is None:
+        pytest.skip("no C compiler")
+    host = tmp_path / "host"
+    (tmp_path / "host.c").write_text(C_HOST)
+    subprocess.run([compiler, "-o", str(host), str(tmp_path / "host.c"), "-ldl"], check=True)
+    unpacked = tmp_path / "environment"
+    with zipfile.ZipFile(system_folder / "environment.fmu") as fmu:
+        fmu.extractall(unpacked)
+        described = ElementTree.fromstring(fmu.read("modelDescription.xml"))
+    refs = {v.get("name"): v.get("valueReference") for v in described.iter("ScalarVariable")}
+    binaries = unpacked / "binaries" / "linux64"
+    where, t = (12.0, -5.0, -3.0), 0.7
+    libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("INSTSONAME")
+    environment = {"PATH": "/usr/bin:/bin", "SEAMUJOCO_LIBPYTHON": str(libpython),
+                   "PYTHONHOME": sys.base_prefix,
+                   "PYTHONPATH": ":".join([str(Path(seamujoco.__file__).resolve().parents[1]),
+                                           *sorted(set(sysconfig.get_paths()[k]
+                                                       for k in ("purelib", "platlib")))])}
+    arguments = [(unpacked / "resources").as_uri(), *(refs[f"point_1.{a}"] for a in "xyz"),
+                 *map(repr, where), repr(t), refs["point_1.elevation"],
+                 refs["point_1.current_x"], refs["point_1.current_y"]]
+    plain = subprocess.run([str(host), str(binaries / "pythonfmu-export.so"), *arguments],
+                           capture_output=True, text=True, env=environment)
+    assert plain.returncode == 3 and "undefined symbol" in plain.stdout
+    ours = subprocess.run([str(host), str(binaries / "SeamujocoEnvironment.so"), *arguments],
+                          capture_output=True, text=True, env=environment, timeout=120)
+    assert ours.returncode == 0, ours.stdout + ours.stderr
+    elevation, current_x, current_y = map(float, ours.stdout.split())
+    env = Environment.from_json((unpacked / "resources" / "environment.json").read_text())
+    expected = float(env.elevation(np.array([where[0]]), np.array([where[1]]), t)[0])
+    assert elevation == pytest.approx(expected, abs=1e-12)
+    current = np.asarray(env.current_velocity(np.array([where]))).reshape(-1, 3)[0]
+    assert (current_x, current_y) == pytest.approx(tuple(current[:2]), abs=1e-12)

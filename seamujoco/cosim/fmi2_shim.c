@@ -1,0 +1,189 @@
+/* seamujoco's FMI 2 binary: a loader in front of pythonfmu's runtime.
+ *
+ * pythonfmu's binary (binaries/linux64/pythonfmu-export.so beside this one) leaves the
+ * Python C API undefined, to be found in the host process; a host that is not Python
+ * (a C or C++ master, an FMU checker) cannot dlopen it with RTLD_NOW. This library needs
+ * nothing but libdl: on the first FMI call it makes the Python runtime's symbols global
+ * (the host's own, where it has them; else libpython, named by $SEAMUJOCO_LIBPYTHON or by
+ * the soname of the Python that built the FMU, found on the host's library path), then
+ * loads pythonfmu's binary and forwards every FMI 2 function to it. No path of the
+ * building machine is compiled in. Built by seamujoco.cosim.build with the system's C
+ * compiler, PYTHON_SONAME defined on its command line.
+ */
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef PYTHON_SONAME
+#error "PYTHON_SONAME must name the libpython to load, e.g. libpython3.11.so.1.0"
+#endif
+
+typedef void* fmi2Component;
+typedef unsigned int fmi2ValueReference;
+typedef double fmi2Real;
+typedef int fmi2Integer;
+typedef int fmi2Boolean;
+typedef char fmi2Char;
+typedef const fmi2Char* fmi2String;
+typedef char fmi2Byte;
+typedef void* fmi2FMUstate;
+typedef int fmi2Status; /* fmi2OK 0 ... fmi2Fatal 4 */
+
+static void* runtime = NULL;
+static char failure[8192] = "";
+
+static void load(void)
+{
+    if (runtime != NULL || failure[0] != '\0') {
+        return;
+    }
+    /* the Python runtime's symbols, global: the host's where it is Python */
+    if (dlsym(RTLD_DEFAULT, "Py_IsInitialized") == NULL) {
+        const char* name = getenv("SEAMUJOCO_LIBPYTHON");
+        if (name == NULL || name[0] == '\0') {
+            name = PYTHON_SONAME;
+        }
+        if (dlopen(name, RTLD_NOW | RTLD_GLOBAL) == NULL) {
+            snprintf(failure, sizeof failure,
+                     "seamujoco FMU: cannot load the Python runtime %s (%s); put its folder "
+                     "on LD_LIBRARY_PATH or name the file in SEAMUJOCO_LIBPYTHON",
+                     name, dlerror());
+            return;
+        }
+    }
+    Dl_info self;
+    if (dladdr((void*)&load, &self) == 0 || self.dli_fname == NULL) {
+        snprintf(failure, sizeof failure, "seamujoco FMU: cannot find its own binary");
+        return;
+    }
+    char path[4096];
+    snprintf(path, sizeof path, "%s", self.dli_fname);
+    char* slash = strrchr(path, '/');
+    size_t folder = slash ? (size_t)(slash - path + 1) : 0;
+    snprintf(path + folder, sizeof path - folder, "pythonfmu-export.so");
+    runtime = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (runtime == NULL) {
+        snprintf(failure, sizeof failure, "seamujoco FMU: cannot load %s (%s)", path,
+                 dlerror());
+    }
+}
+
+static void* symbol(const char* name)
+{
+    load();
+    if (runtime == NULL) {
+        fprintf(stderr, "%s\n", failure);
+        return NULL;
+    }
+    return dlsym(runtime, name);
+}
+
+/* a forwarding function per FMI 2 entry point: its type, name, parameters, arguments, and
+   what it returns when the runtime is missing */
+#define FORWARD(type, name, params, args, missing)                 \
+    type name params                                               \
+    {                                                              \
+        static type(*target) params = NULL;                        \
+        if (target == NULL) {                                      \
+            *(void**)(&target) = symbol(#name);                    \
+            if (target == NULL) {                                  \
+                return missing;                                    \
+            }                                                      \
+        }                                                          \
+        return target args;                                        \
+    }
+
+FORWARD(const char*, fmi2GetTypesPlatform, (void), (), "default")
+FORWARD(const char*, fmi2GetVersion, (void), (), "2.0")
+FORWARD(fmi2Status, fmi2SetDebugLogging,
+        (fmi2Component c, fmi2Boolean on, size_t n, const fmi2String categories[]),
+        (c, on, n, categories), 4)
+FORWARD(fmi2Component, fmi2Instantiate,
+        (fmi2String name, int type, fmi2String guid, fmi2String resources,
+         const void* callbacks, fmi2Boolean visible, fmi2Boolean logging),
+        (name, type, guid, resources, callbacks, visible, logging), NULL)
+FORWARD(fmi2Status, fmi2SetupExperiment,
+        (fmi2Component c, fmi2Boolean has_tolerance, fmi2Real tolerance, fmi2Real start,
+         fmi2Boolean has_stop, fmi2Real stop),
+        (c, has_tolerance, tolerance, start, has_stop, stop), 4)
+FORWARD(fmi2Status, fmi2EnterInitializationMode, (fmi2Component c), (c), 4)
+FORWARD(fmi2Status, fmi2ExitInitializationMode, (fmi2Component c), (c), 4)
+FORWARD(fmi2Status, fmi2Terminate, (fmi2Component c), (c), 4)
+FORWARD(fmi2Status, fmi2Reset, (fmi2Component c), (c), 4)
+FORWARD(fmi2Status, fmi2GetReal,
+        (fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real value[]),
+        (c, vr, n, value), 4)
+FORWARD(fmi2Status, fmi2GetInteger,
+        (fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer value[]),
+        (c, vr, n, value), 4)
+FORWARD(fmi2Status, fmi2GetBoolean,
+        (fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean value[]),
+        (c, vr, n, value), 4)
+FORWARD(fmi2Status, fmi2GetString,
+        (fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String value[]),
+        (c, vr, n, value), 4)
+FORWARD(fmi2Status, fmi2SetReal,
+        (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real value[]),
+        (c, vr, n, value), 4)
+FORWARD(fmi2Status, fmi2SetInteger,
+        (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer value[]),
+        (c, vr, n, value), 4)
+FORWARD(fmi2Status, fmi2SetBoolean,
+        (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Boolean value[]),
+        (c, vr, n, value), 4)
+FORWARD(fmi2Status, fmi2SetString,
+        (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String value[]),
+        (c, vr, n, value), 4)
+FORWARD(fmi2Status, fmi2GetFMUstate, (fmi2Component c, fmi2FMUstate* state), (c, state), 4)
+FORWARD(fmi2Status, fmi2SetFMUstate, (fmi2Component c, fmi2FMUstate state), (c, state), 4)
+FORWARD(fmi2Status, fmi2FreeFMUstate, (fmi2Component c, fmi2FMUstate* state), (c, state), 4)
+FORWARD(fmi2Status, fmi2SerializedFMUstateSize,
+        (fmi2Component c, fmi2FMUstate state, size_t* size), (c, state, size), 4)
+FORWARD(fmi2Status, fmi2SerializeFMUstate,
+        (fmi2Component c, fmi2FMUstate state, fmi2Byte bytes[], size_t size),
+        (c, state, bytes, size), 4)
+FORWARD(fmi2Status, fmi2DeSerializeFMUstate,
+        (fmi2Component c, const fmi2Byte bytes[], size_t size, fmi2FMUstate* state),
+        (c, bytes, size, state), 4)
+FORWARD(fmi2Status, fmi2GetDirectionalDerivative,
+        (fmi2Component c, const fmi2ValueReference unknown[], size_t n_unknown,
+         const fmi2ValueReference known[], size_t n_known, const fmi2Real dv_known[],
+         fmi2Real dv_unknown[]),
+        (c, unknown, n_unknown, known, n_known, dv_known, dv_unknown), 4)
+FORWARD(fmi2Status, fmi2SetRealInputDerivatives,
+        (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer order[],
+         const fmi2Real value[]),
+        (c, vr, n, order, value), 4)
+FORWARD(fmi2Status, fmi2GetRealOutputDerivatives,
+        (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer order[],
+         fmi2Real value[]),
+        (c, vr, n, order, value), 4)
+FORWARD(fmi2Status, fmi2DoStep,
+        (fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_prior_state),
+        (c, t, h, no_prior_state), 4)
+FORWARD(fmi2Status, fmi2CancelStep, (fmi2Component c), (c), 4)
+FORWARD(fmi2Status, fmi2GetStatus, (fmi2Component c, int kind, fmi2Status* value),
+        (c, kind, value), 4)
+FORWARD(fmi2Status, fmi2GetRealStatus, (fmi2Component c, int kind, fmi2Real* value),
+        (c, kind, value), 4)
+FORWARD(fmi2Status, fmi2GetIntegerStatus, (fmi2Component c, int kind, fmi2Integer* value),
+        (c, kind, value), 4)
+FORWARD(fmi2Status, fmi2GetBooleanStatus, (fmi2Component c, int kind, fmi2Boolean* value),
+        (c, kind, value), 4)
+FORWARD(fmi2Status, fmi2GetStringStatus, (fmi2Component c, int kind, fmi2String* value),
+        (c, kind, value), 4)
+
+void fmi2FreeInstance(fmi2Component c)
+{
+    static void (*target)(fmi2Component) = NULL;
+    if (target == NULL) {
+        *(void**)(&target) = symbol("fmi2FreeInstance");
+        if (target == NULL) {
+            return;
+        }
+    }
+    target(c);
+}
