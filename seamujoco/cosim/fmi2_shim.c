@@ -46,12 +46,23 @@ static void load(void)
         if (name == NULL || name[0] == '\0') {
             name = PYTHON_SONAME;
         }
-        if (dlopen(name, RTLD_NOW | RTLD_GLOBAL) == NULL) {
+        void* python = dlopen(name, RTLD_NOW | RTLD_GLOBAL);
+        if (python == NULL) {
             snprintf(failure, sizeof failure,
                      "seamujoco FMU: cannot load the Python runtime %s (%s); put its folder "
                      "on LD_LIBRARY_PATH or name the file in SEAMUJOCO_LIBPYTHON",
                      name, dlerror());
             return;
+        }
+        /* started here and never finalised: pythonfmu finalises an interpreter it started
+           itself when the process exits, and modules such as scipy's crash in that (the
+           lift's FMU in a C host); one it finds running it leaves alone */
+        int (*is_initialized)(void) = (int (*)(void))dlsym(python, "Py_IsInitialized");
+        void (*initialize)(int) = (void (*)(int))dlsym(python, "Py_InitializeEx");
+        void* (*save_thread)(void) = (void* (*)(void))dlsym(python, "PyEval_SaveThread");
+        if (is_initialized && initialize && save_thread && !is_initialized()) {
+            initialize(0);
+            save_thread(); /* the GIL released: pythonfmu takes it per call */
         }
     }
     Dl_info self;
@@ -161,9 +172,21 @@ FORWARD(fmi2Status, fmi2GetRealOutputDerivatives,
         (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer order[],
          fmi2Real value[]),
         (c, vr, n, order, value), 4)
-FORWARD(fmi2Status, fmi2DoStep,
-        (fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_prior_state),
-        (c, t, h, no_prior_state), 4)
+/* seamujoco's slaves refuse a step only on an error they have logged (do_step False, a
+   step they cannot take, a missing input, an exception caught); pythonfmu reports that as
+   fmi2Discard (a step to retry shorter): it is fmi2Error */
+fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_prior_state)
+{
+    static fmi2Status (*target)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) = NULL;
+    if (target == NULL) {
+        *(void**)(&target) = symbol("fmi2DoStep");
+        if (target == NULL) {
+            return 4;
+        }
+    }
+    fmi2Status status = target(c, t, h, no_prior_state);
+    return status == 2 ? 3 : status;
+}
 FORWARD(fmi2Status, fmi2CancelStep, (fmi2Component c), (c), 4)
 FORWARD(fmi2Status, fmi2GetStatus, (fmi2Component c, int kind, fmi2Status* value),
         (c, kind, value), 4)

@@ -30,6 +30,25 @@ _CONSTANT_NAMES = tuple(c[0] for c in ports.CONSTANTS)
 
 
 _HELD: list[dict] = []
+MAX_LOGGED = 400  # characters of an error line
+
+
+def reported(step):
+    """A slave's do_step whose exception becomes one logged error line and False (the FMU's
+    binary returns fmi2Error), never an exception through pythonfmu's runtime, which makes
+    it fmi2Fatal (and ecos crashed in that handling)."""
+    import functools
+
+    @functools.wraps(step)
+    def guarded(self, current_time, step_size):
+        try:
+            return step(self, current_time, step_size)
+        except Exception as exc:  # a model's error of any kind: the host gets it as a line
+            line = " ".join(f"{type(exc).__name__} at t = {current_time!r} s: {exc}".split())
+            self.log(line[:MAX_LOGGED], Fmi2Status.error)
+            return False
+
+    return guarded
 
 
 def internal_steps(step_size: float, timestep: float) -> int:
@@ -281,6 +300,10 @@ class EnvironmentSlave(ports.EnvironmentClock, _PortSlave):
         self._real[self._outputs] = ports.point_flow(self.env, self._real[self._inputs], t)
         self._moved = False
 
+    @reported
+    def do_step(self, current_time, step_size):
+        return super().do_step(current_time, step_size)
+
     def set_real(self, vrs, values):
         """Inputs set; a query point moved makes its outputs due at the current time (they
         depend on its position directly, as the model description declares): computed
@@ -395,6 +418,7 @@ class VesselSlave(_EnvironmentConsumer):
         self._base = self.sim.handles.sites[sc.crane.base_point]
         self._k = 0
 
+    @reported
     def do_step(self, current_time, step_size):
         try:
             steps = internal_steps(step_size, self.timestep)
@@ -500,6 +524,7 @@ class LiftSlave(_EnvironmentConsumer):
     def setup_experiment(self, start_time, stop_time, tolerance):
         self.time = float(start_time)
 
+    @reported
     def do_step(self, current_time, step_size):
         try:
             internal_steps(step_size, self.timestep)

@@ -285,7 +285,7 @@ int main(int argc, char** argv)
     int (*do_step)(void*, double, double, int) = dlsym(fmu, "fmi2DoStep");
     void (*free_instance)(void*) = dlsym(fmu, "fmi2FreeInstance");
     callbacks_t callbacks = {logger, calloc, free, NULL, NULL};
-    void* c = instantiate("host", 1, "", argv[2], &callbacks, 0, 0);
+    void* c = instantiate("host", 1, "", argv[2], &callbacks, 0, 1);
     if (c == NULL) {
         printf("instantiate failed\n");
         return 4;
@@ -293,10 +293,16 @@ int main(int argc, char** argv)
     unsigned point[3] = {atoi(argv[3]), atoi(argv[4]), atoi(argv[5])};
     double where[3] = {atof(argv[6]), atof(argv[7]), atof(argv[8])};
     double t = atof(argv[9]);
-    if (setup(c, 0, 0.0, 0.0, 0, 0.0) || enter(c) || set_real(c, point, 3, where) || leave(c)
-        || do_step(c, 0.0, t, 1)) {
+    if (setup(c, 0, 0.0, 0.0, 0, 0.0) || enter(c) || set_real(c, point, 3, where) || leave(c)) {
         printf("a call failed\n");
         return 5;
+    }
+    int status = do_step(c, 0.0, t, 1);
+    if (status != 0) {
+        printf("doStep status %d\n", status);
+        fflush(stdout);
+        free_instance(c);
+        return 6;
     }
     for (int i = 10; i < argc; i++) {
         unsigned vr = atoi(argv[i]);
@@ -310,20 +316,13 @@ int main(int argc, char** argv)
 """
 
 
-def test_a_c_host_steps_the_environment_fmu(system_folder, tmp_path):
-    """A master written in C, compiled here: pythonfmu's own binary does not load in it
-    (RTLD_NOW: the Python C API is left to the host); the FMU's binary does, with the
-    libpython named by SEAMUJOCO_LIBPYTHON, its PYTHONHOME and seamujoco on PYTHONPATH as
-    its documentation says. Point 1 set at (12, -5, -3), one 0.7 s step: the elevation and the current there
-    equal Environment's (1e-12)."""
+def _c_host(tmp_path):
+    """The C master compiled, and the environment its Python needs (libpython, home, path)."""
     import shutil
     import subprocess
     import sysconfig
 
-    import numpy as np
-
     import seamujoco
-    from seamujoco import Environment
 
     compiler = shutil.which("cc") or shutil.which("gcc")
     if compiler is None:
@@ -331,19 +330,71 @@ def test_a_c_host_steps_the_environment_fmu(system_folder, tmp_path):
     host = tmp_path / "host"
     (tmp_path / "host.c").write_text(C_HOST)
     subprocess.run([compiler, "-o", str(host), str(tmp_path / "host.c"), "-ldl"], check=True)
-    unpacked = tmp_path / "environment"
-    with zipfile.ZipFile(system_folder / "environment.fmu") as fmu:
-        fmu.extractall(unpacked)
-        described = ElementTree.fromstring(fmu.read("modelDescription.xml"))
-    refs = {v.get("name"): v.get("valueReference") for v in described.iter("ScalarVariable")}
-    binaries = unpacked / "binaries" / "linux64"
-    where, t = (12.0, -5.0, -3.0), 0.7
     libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("INSTSONAME")
     environment = {"PATH": "/usr/bin:/bin", "SEAMUJOCO_LIBPYTHON": str(libpython),
                    "PYTHONHOME": sys.base_prefix,
                    "PYTHONPATH": ":".join([str(Path(seamujoco.__file__).resolve().parents[1]),
                                            *sorted(set(sysconfig.get_paths()[k]
                                                        for k in ("purelib", "platlib")))])}
+    return host, environment
+
+
+def _unpacked(system_folder, tmp_path, name):
+    unpacked = tmp_path / name
+    with zipfile.ZipFile(system_folder / f"{name}.fmu") as fmu:
+        fmu.extractall(unpacked)
+        described = ElementTree.fromstring(fmu.read("modelDescription.xml"))
+    refs = {v.get("name"): v.get("valueReference") for v in described.iter("ScalarVariable")}
+    return unpacked, refs
+
+
+def test_a_model_error_is_fmi2_error_with_its_line_logged(system_folder, tmp_path,
+                                                          monkeypatch):
+    """An exception inside a model's step is one logged error line and do_step False, not
+    an exception through pythonfmu's runtime (fmi2Fatal); in a C host the FMU's DoStep then
+    returns fmi2Error (3), its line in the host's log: here the lift stepped before its
+    constants were set."""
+    import subprocess
+
+    unpacked, _ = _unpacked(system_folder, tmp_path, "vessel")
+    slave = slaves.VesselSlave(instance_name="t", resources=str(unpacked / "resources"))
+    for name, value in (("g", 9.81), ("rho_water", 1025.0), ("rho_air", 1.225)):
+        slave.set_value(name, value)
+
+    def broken(self):
+        raise RuntimeError("the hull's database\nwas unreadable")
+
+    monkeypatch.setattr(slaves.VesselSlave, "_build", broken)
+    assert slave.do_step(0.0, 0.01) is False
+    (line,) = [m.msg for m in slave.log_queue]
+    assert line == ("RuntimeError at t = 0.0 s: the hull's database was unreadable")
+    host, environment = _c_host(tmp_path)
+    lift, refs = _unpacked(system_folder, tmp_path, "lift")
+    run = subprocess.run([str(host), str(lift / "binaries" / "linux64" / "SeamujocoLift.so"),
+                          (lift / "resources").as_uri(),
+                          *(refs[n] for n in ("g", "rho_water", "rho_air")),  # inputs, unset
+                          "0", "0", "0", "0.01"], capture_output=True, text=True,
+                         env=environment, timeout=120)
+    assert run.returncode == 6 and "doStep status 3" in run.stdout, run.stdout + run.stderr
+    assert "g = 0" in run.stderr
+
+
+def test_a_c_host_steps_the_environment_fmu(system_folder, tmp_path):
+    """A master written in C, compiled here: pythonfmu's own binary does not load in it
+    (RTLD_NOW: the Python C API is left to the host); the FMU's binary does, with the
+    libpython named by SEAMUJOCO_LIBPYTHON, its PYTHONHOME and seamujoco on PYTHONPATH as
+    its documentation says. Point 1 set at (12, -5, -3), one 0.7 s step: the elevation and
+    the current there equal Environment's (1e-12)."""
+    import subprocess
+
+    import numpy as np
+
+    from seamujoco import Environment
+
+    host, environment = _c_host(tmp_path)
+    unpacked, refs = _unpacked(system_folder, tmp_path, "environment")
+    binaries = unpacked / "binaries" / "linux64"
+    where, t = (12.0, -5.0, -3.0), 0.7
     arguments = [(unpacked / "resources").as_uri(), *(refs[f"point_1.{a}"] for a in "xyz"),
                  *map(repr, where), repr(t), refs["point_1.elevation"],
                  refs["point_1.current_x"], refs["point_1.current_y"]]
