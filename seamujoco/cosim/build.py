@@ -25,6 +25,7 @@ import sysconfig
 import tempfile
 import zipfile
 from pathlib import Path
+from xml.etree import ElementTree
 from xml.etree.ElementTree import Element, SubElement
 
 from seamujoco.cosim import ports
@@ -89,7 +90,7 @@ def _loader(model: str, fmi: int) -> str:
             f"class {model}({slave}):\n    pass\n")
 
 
-def _loader_binary(folder: Path) -> Path | None:
+def _loader_binary(folder: Path, guid: str) -> Path | None:
     """seamujoco's FMI 2 binary (fmi2_shim.c: it loads the Python runtime and pythonfmu's
     binary, so that a host that is not Python can load the FMU), compiled into ``folder``
     with the system's C compiler; None where there is none (the FMU then has pythonfmu's
@@ -107,8 +108,8 @@ def _loader_binary(folder: Path) -> Path | None:
     out = folder / "seamujoco-fmi2.so"
     source = Path(__file__).with_name("fmi2_shim.c")
     result = subprocess.run([compiler, "-shared", "-fPIC", "-O2", f'-DPYTHON_SONAME="{soname}"',
-                             "-o", str(out), str(source), "-ldl"], capture_output=True,
-                            text=True)
+                             f'-DMODEL_GUID="{guid}"', "-o", str(out), str(source), "-ldl"],
+                            capture_output=True, text=True)
     if result.returncode != 0:
         raise InputError(f"seamujoco fmu: the C compiler {compiler} failed on {source.name}: "
                          + " ".join(result.stderr.split())[:300])
@@ -193,7 +194,11 @@ def build_fmu(kind: str, out: Path, config: dict, payload: dict[str, str], fmi: 
             description = fmi2_model_description(slave, model)
             platform = "linux64"
         binary = next((runtime / "resources" / "binaries" / platform).glob("*.so"))
-        loader = _loader_binary(Path(tmp)) if fmi == 2 else None
+        if fmi == 2:  # the binary checks the guid its host read from the description
+            guid = ElementTree.fromstring(description).get("guid")
+            loader = _loader_binary(Path(tmp), guid)
+        else:
+            loader = None
         with replacing(out, ".part") as tmp_out, \
                 zipfile.ZipFile(tmp_out, "w", zipfile.ZIP_DEFLATED) as fmu:
             fmu.writestr("modelDescription.xml", description)

@@ -8,7 +8,7 @@
  * the soname of the Python that built the FMU, found on the host's library path), then
  * loads pythonfmu's binary and forwards every FMI 2 function to it. No path of the
  * building machine is compiled in. Built by seamujoco.cosim.build with the system's C
- * compiler, PYTHON_SONAME defined on its command line.
+ * compiler, PYTHON_SONAME and MODEL_GUID defined on its command line.
  */
 #define _GNU_SOURCE
 #include <dlfcn.h>
@@ -112,10 +112,48 @@ FORWARD(const char*, fmi2GetVersion, (void), (), "2.0")
 FORWARD(fmi2Status, fmi2SetDebugLogging,
         (fmi2Component c, fmi2Boolean on, size_t n, const fmi2String categories[]),
         (c, on, n, categories), 4)
-FORWARD(fmi2Component, fmi2Instantiate,
-        (fmi2String name, int type, fmi2String guid, fmi2String resources,
-         const void* callbacks, fmi2Boolean visible, fmi2Boolean logging),
-        (name, type, guid, resources, callbacks, visible, logging), NULL)
+#ifndef MODEL_GUID
+#error "MODEL_GUID must be the guid of the FMU's modelDescription.xml"
+#endif
+
+typedef void (*fmi2Logger)(void*, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+typedef struct {
+    fmi2Logger logger;
+    void* (*allocate)(size_t, size_t);
+    void (*release)(void*);
+    void (*step_finished)(void*, fmi2Status);
+    void* environment;
+} fmi2CallbackFunctions;
+
+/* the guid the host read from modelDescription.xml must be this FMU's: a binary of another
+   build (or another model) is refused, as FMI 2 lets an FMU check */
+fmi2Component fmi2Instantiate(fmi2String name, int type, fmi2String guid, fmi2String resources,
+                              const fmi2CallbackFunctions* callbacks, fmi2Boolean visible,
+                              fmi2Boolean logging)
+{
+    if (guid == NULL || strcmp(guid, MODEL_GUID) != 0) {
+        if (callbacks != NULL && callbacks->logger != NULL) {
+            callbacks->logger(callbacks->environment, name, 3, "logStatusError",
+                              "seamujoco FMU: guid %s is not this FMU's %s (its "
+                              "modelDescription.xml's)", guid ? guid : "(none)", MODEL_GUID);
+        }
+        return NULL;
+    }
+    static fmi2Component (*target)(fmi2String, int, fmi2String, fmi2String,
+                                   const fmi2CallbackFunctions*, fmi2Boolean,
+                                   fmi2Boolean) = NULL;
+    if (target == NULL) {
+        *(void**)(&target) = symbol("fmi2Instantiate");
+        if (target == NULL) {
+            if (callbacks != NULL && callbacks->logger != NULL) {
+                callbacks->logger(callbacks->environment, name, 4, "logStatusFatal", "%s",
+                                  failure);
+            }
+            return NULL;
+        }
+    }
+    return target(name, type, guid, resources, callbacks, visible, logging);
+}
 FORWARD(fmi2Status, fmi2SetupExperiment,
         (fmi2Component c, fmi2Boolean has_tolerance, fmi2Real tolerance, fmi2Real start,
          fmi2Boolean has_stop, fmi2Real stop),

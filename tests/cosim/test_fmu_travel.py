@@ -269,7 +269,7 @@ static void logger(void* env, const char* name, int status, const char* category
 
 int main(int argc, char** argv)
 {
-    /* argv: binary, resources URI, vr x, vr y, vr z, x, y, z, t, vr out... */
+    /* argv: binary, resources URI, guid, vr x, vr y, vr z, x, y, z, t, vr out... */
     void* fmu = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
     if (fmu == NULL) {
         printf("dlopen failed: %s\n", dlerror());
@@ -285,14 +285,14 @@ int main(int argc, char** argv)
     int (*do_step)(void*, double, double, int) = dlsym(fmu, "fmi2DoStep");
     void (*free_instance)(void*) = dlsym(fmu, "fmi2FreeInstance");
     callbacks_t callbacks = {logger, calloc, free, NULL, NULL};
-    void* c = instantiate("host", 1, "", argv[2], &callbacks, 0, 1);
+    void* c = instantiate("host", 1, argv[3], argv[2], &callbacks, 0, 1);
     if (c == NULL) {
         printf("instantiate failed\n");
         return 4;
     }
-    unsigned point[3] = {atoi(argv[3]), atoi(argv[4]), atoi(argv[5])};
-    double where[3] = {atof(argv[6]), atof(argv[7]), atof(argv[8])};
-    double t = atof(argv[9]);
+    unsigned point[3] = {atoi(argv[4]), atoi(argv[5]), atoi(argv[6])};
+    double where[3] = {atof(argv[7]), atof(argv[8]), atof(argv[9])};
+    double t = atof(argv[10]);
     if (setup(c, 0, 0.0, 0.0, 0, 0.0) || enter(c) || set_real(c, point, 3, where) || leave(c)) {
         printf("a call failed\n");
         return 5;
@@ -304,7 +304,7 @@ int main(int argc, char** argv)
         free_instance(c);
         return 6;
     }
-    for (int i = 10; i < argc; i++) {
+    for (int i = 11; i < argc; i++) {
         unsigned vr = atoi(argv[i]);
         double value;
         get_real(c, &vr, 1, &value);
@@ -345,6 +345,7 @@ def _unpacked(system_folder, tmp_path, name):
         fmu.extractall(unpacked)
         described = ElementTree.fromstring(fmu.read("modelDescription.xml"))
     refs = {v.get("name"): v.get("valueReference") for v in described.iter("ScalarVariable")}
+    refs["guid"] = described.get("guid")
     return unpacked, refs
 
 
@@ -371,7 +372,7 @@ def test_a_model_error_is_fmi2_error_with_its_line_logged(system_folder, tmp_pat
     host, environment = _c_host(tmp_path)
     lift, refs = _unpacked(system_folder, tmp_path, "lift")
     run = subprocess.run([str(host), str(lift / "binaries" / "linux64" / "SeamujocoLift.so"),
-                          (lift / "resources").as_uri(),
+                          (lift / "resources").as_uri(), refs["guid"],
                           *(refs[n] for n in ("g", "rho_water", "rho_air")),  # inputs, unset
                           "0", "0", "0", "0.01"], capture_output=True, text=True,
                          env=environment, timeout=120)
@@ -395,7 +396,8 @@ def test_a_c_host_steps_the_environment_fmu(system_folder, tmp_path):
     unpacked, refs = _unpacked(system_folder, tmp_path, "environment")
     binaries = unpacked / "binaries" / "linux64"
     where, t = (12.0, -5.0, -3.0), 0.7
-    arguments = [(unpacked / "resources").as_uri(), *(refs[f"point_1.{a}"] for a in "xyz"),
+    arguments = [(unpacked / "resources").as_uri(), refs["guid"],
+                 *(refs[f"point_1.{a}"] for a in "xyz"),
                  *map(repr, where), repr(t), refs["point_1.elevation"],
                  refs["point_1.current_x"], refs["point_1.current_y"]]
     plain = subprocess.run([str(host), str(binaries / "pythonfmu-export.so"), *arguments],
@@ -410,3 +412,8 @@ def test_a_c_host_steps_the_environment_fmu(system_folder, tmp_path):
     assert elevation == pytest.approx(expected, abs=1e-12)
     current = np.asarray(env.current_velocity(np.array([where]))).reshape(-1, 3)[0]
     assert (current_x, current_y) == pytest.approx(tuple(current[:2]), abs=1e-12)
+    # another guid (another build's description) is refused at instantiation, and said
+    wrong = [arguments[0], "{00000000-0000-0000-0000-000000000000}", *arguments[2:]]
+    other = subprocess.run([str(host), str(binaries / "SeamujocoEnvironment.so"), *wrong],
+                           capture_output=True, text=True, env=environment, timeout=120)
+    assert other.returncode == 4 and "is not this FMU's" in other.stderr
