@@ -514,8 +514,9 @@ def _cmd_fmu(args: argparse.Namespace) -> int:
 
     scenario = load_scenario(args.scenario)
     if args.fmu_command == "system":
-        path = build.system(scenario, Path(args.out))
-        print(f"environment.fmu, vessel.fmu, lift.fmu and {path.name} -> {args.out}")
+        path = build.system(scenario, Path(args.out), ssp=args.ssp)
+        print(f"environment.fmu, vessel.fmu, lift.fmu and {path.name}"
+              f"{' and system.ssp (SSP 1.0)' if args.ssp else ''} -> {args.out}")
         return 0
     if args.fmu_command == "environment":
         path = build.environment_fmu(scenario, Path(args.out), points=args.points,
@@ -651,6 +652,8 @@ def build_parser() -> argparse.ArgumentParser:
     fsys = fmu_sub.add_parser("system", help="all FMUs and an OspSystemStructure.xml")
     fsys.add_argument("scenario", help="scenario file (TOML)")
     fsys.add_argument("--out", required=True, help="folder to write")
+    fsys.add_argument("--ssp", action="store_true",
+                      help="also write the system as SSP 1.0 (system.ssp)")
     fsys.set_defaults(func=_cmd_fmu)
 
     cosim = sub.add_parser("cosim", help="run an OSP system structure in OSP cosim")

@@ -25,8 +25,9 @@ import sysconfig
 import tempfile
 import zipfile
 from pathlib import Path
+from xml.dom.minidom import parseString
 from xml.etree import ElementTree
-from xml.etree.ElementTree import Element, SubElement
+from xml.etree.ElementTree import Element, SubElement, tostring
 
 from seamujoco.cosim import ports
 from seamujoco.cosim.description import (
@@ -303,11 +304,11 @@ SYSTEM_POINTS = {1: ("vessel", "hull_current"), 2: ("vessel", "hull_wind"),
                  3: ("lift", "payload_flow")}
 
 
-def system(sc, folder: Path, step: float = 0.01) -> Path:
+def system(sc, folder: Path, step: float = 0.01, ssp: bool = False) -> Path:
     """All FMUs of a scenario and an OspSystemStructure.xml connecting them as the paper's
     Fig. 3 (the DP inside the vessel FMU): environment -> vessel and lift (constants,
     components, the flow at their query points, which they send), vessel motion -> lift,
-    lift's crane-base load -> vessel."""
+    lift's crane-base load -> vessel. ``ssp``: also the system as SSP 1.0 (``system.ssp``)."""
     from seamujoco.environment import Environment
 
     folder = Path(folder)
@@ -329,13 +330,64 @@ def system(sc, folder: Path, step: float = 0.01) -> Path:
 
     connections += [("vessel", n, "lift", n) for n in MOTION]
     connections += [("lift", n, "vessel", n) for n in CRANE_LOAD]
-    write_structure(folder / "OspSystemStructure.xml",
-                    {"environment": "environment.fmu", "vessel": "vessel.fmu",
-                     "lift": "lift.fmu"}, connections, step)
+    simulators = {"environment": "environment.fmu", "vessel": "vessel.fmu",
+                  "lift": "lift.fmu"}
+    write_structure(folder / "OspSystemStructure.xml", simulators, connections, step)
+    if ssp:
+        write_ssp(folder, simulators, connections, sc.duration_s)
     write_atomic(folder / "system.json", json.dumps(
         {"duration_s": sc.duration_s, "step_s": step, "title": sc.title,
          "environment_fingerprint": env.fingerprint()}, indent=1))
     return folder / "OspSystemStructure.xml"
+
+
+SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
+SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
+
+
+def write_ssp(folder: Path, simulators: dict[str, str], connections, duration: float) -> Path:
+    """The system as SSP 1.0 (``system.ssp`` in ``folder``, beside OspSystemStructure.xml):
+    a zip with SystemStructure.ssd (each FMU a Component with the connectors its
+    connections use, typed as its modelDescription says; the connections; the default
+    experiment) and the FMUs under ``resources/``."""
+    folder = Path(folder)
+    causality, kinds = {}, {}
+    for name, source in simulators.items():
+        with zipfile.ZipFile(folder / source) as fmu:
+            described = ElementTree.fromstring(fmu.read("modelDescription.xml"))
+        for var in described.iter("ScalarVariable"):
+            causality[name, var.get("name")] = var.get("causality")
+            kinds[name, var.get("name")] = next(iter(var)).tag  # Real, Integer, ...
+    used: dict[str, list[str]] = {name: [] for name in simulators}
+    for a, va, b, vb in connections:
+        used[a].append(va)
+        used[b].append(vb)
+    root = Element("ssd:SystemStructureDescription", {
+        "xmlns:ssd": SSD, "xmlns:ssc": SSC, "version": "1.0", "name": "seamujoco"})
+    system = SubElement(root, "ssd:System", {"name": "seamujoco"})
+    elements = SubElement(system, "ssd:Elements")
+    for name, source in simulators.items():
+        component = SubElement(elements, "ssd:Component", {
+            "name": name, "type": "application/x-fmu-sharedlibrary",
+            "source": f"resources/{source}"})
+        connectors = SubElement(component, "ssd:Connectors")
+        for var in dict.fromkeys(used[name]):
+            connector = SubElement(connectors, "ssd:Connector",
+                                   {"name": var, "kind": causality[name, var]})
+            SubElement(connector, f"ssc:{kinds[name, var]}")
+    links = SubElement(system, "ssd:Connections")
+    for a, va, b, vb in connections:
+        SubElement(links, "ssd:Connection", {"startElement": a, "startConnector": va,
+                                             "endElement": b, "endConnector": vb})
+    SubElement(root, "ssd:DefaultExperiment", {"startTime": "0.0",
+                                               "stopTime": repr(float(duration))})
+    out = folder / "system.ssp"
+    with replacing(out, ".part") as tmp, zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as ssp:
+        ssp.writestr("SystemStructure.ssd", parseString(tostring(root, "UTF-8")).toprettyxml(
+            encoding="UTF-8"))
+        for source in simulators.values():
+            ssp.write(folder / source, f"resources/{source}")
+    return out
 
 
 def system_group_connections() -> list[tuple[str, str, str, str]]:

@@ -417,3 +417,49 @@ def test_a_c_host_steps_the_environment_fmu(system_folder, tmp_path):
     other = subprocess.run([str(host), str(binaries / "SeamujocoEnvironment.so"), *wrong],
                            capture_output=True, text=True, env=environment, timeout=120)
     assert other.returncode == 4 and "is not this FMU's" in other.stderr
+
+
+def test_the_system_as_ssp_validates_and_runs_in_osp_cosim(tmp_path):
+    """`fmu system --ssp` writes system.ssp: its SystemStructure.ssd valid against SSP 1.0's
+    schema (fmpy's copy of it), the FMUs inside; OSP cosim runs the .ssp with the lift's wire
+    tension equal to the OSP system structure's run to the bit. fmpy's own SSP master starts
+    every connector at 0 and passes no initial output: its vessel's first step gets no
+    constants, and says so in one line (before: a division by a zero density)."""
+    import numpy as np
+
+    pytest.importorskip("libcosimpy")
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import read_ssd
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
+
+    from seamujoco.cli import main
+
+    folder = tmp_path / "system"
+    assert main(["fmu", "system", str(QUICK), "--out", str(folder), "--ssp"]) == 0
+    ssp = folder / "system.ssp"
+    ssd = read_ssd(str(ssp), validate=True)
+    assert {c.name for c in ssd.system.elements} == {"environment", "vessel", "lift"}
+
+    def tensions(execution):
+        observer = CosimObserver.create_last_value()
+        execution.add_observer(observer)
+        lift = execution.slave_index_from_instance_name("lift")
+        ref = {v.name.decode(): v.reference for v in execution.slave_variables(lift)}
+        out = []
+        for _ in range(20):
+            assert execution.step()
+            out.append(observer.last_real_values(lift, [ref["wire_tension"]])[0])
+        return np.array(out)
+
+    unpacked = tmp_path / "ssp"
+    with zipfile.ZipFile(ssp) as archive:
+        archive.extractall(unpacked)
+    # libcosimpy takes the step in nanoseconds
+    by_ssp = tensions(CosimExecution.from_ssp_file(str(unpacked), step_size=10_000_000))
+    by_structure = tensions(CosimExecution.from_osp_config_file(
+        str(folder / "OspSystemStructure.xml")))
+    assert by_ssp.min() > 0.0
+    np.testing.assert_array_equal(by_ssp, by_structure)
+    with pytest.raises(Exception, match=r"fmi2DoStep failed with status 3 \(error\)"):
+        simulate_ssp(str(ssp), stop_time=0.02, step_size=0.01)
