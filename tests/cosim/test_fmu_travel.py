@@ -463,3 +463,54 @@ def test_the_system_as_ssp_validates_and_runs_in_osp_cosim(tmp_path):
     np.testing.assert_array_equal(by_ssp, by_structure)
     with pytest.raises(Exception, match=r"fmi2DoStep failed with status 3 \(error\)"):
         simulate_ssp(str(ssp), stop_time=0.02, step_size=0.01)
+
+
+@pytest.mark.slow
+def test_the_fmus_run_elsewhere_with_seamujoco_from_a_wheel(tmp_path):
+    """The FMUs of the quick system copied to another folder and co-simulated (OSP cosim,
+    `seamujoco cosim`) by a fresh venv holding seamujoco installed from a wheel built from
+    this checkout, not editable, run from another working folder: the same summary verdict
+    and every CSV column equal to the checkout's own run to 1e-9 (the same code, the files
+    the FMUs carry, no path of this checkout)."""
+    import shutil
+    import subprocess
+
+    import numpy as np
+
+    from seamujoco.io.files import read_csv
+
+    wheels = tmp_path / "wheels"
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", str(ROOT),
+                    "-w", str(wheels)], check=True, cwd=tmp_path)
+    (wheel,) = wheels.glob("seamujoco-*.whl")
+    venv = tmp_path / "venv"
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
+    python = venv / "bin" / "python"
+    subprocess.run([str(python), "-m", "pip", "install", "--quiet", f"{wheel}[cosim]"],
+                   check=True, cwd=tmp_path)
+    built = tmp_path / "built"
+    build.system(load_scenario(QUICK), built)
+    elsewhere = tmp_path / "elsewhere" / "system"
+    shutil.copytree(built, elsewhere)
+    runs = {}
+    for name, interpreter, system in (("checkout", sys.executable, built),
+                                      ("wheel", str(python), elsewhere)):
+        out = tmp_path / f"run_{name}"
+        done = subprocess.run([interpreter, "-m", "seamujoco", "cosim", str(system), "--out",
+                               str(out), "--duration", "0.3"], capture_output=True, text=True,
+                              cwd=tmp_path / "elsewhere", env={"PATH": "/usr/bin:/bin",
+                                                               "HOME": str(tmp_path)})
+        assert done.returncode == 0, done.stderr[-2000:]
+        runs[name] = out
+    located = subprocess.run([str(python), "-c", "import seamujoco; print(seamujoco.__file__)"],
+                             capture_output=True, text=True, cwd=tmp_path, check=True)
+    assert str(ROOT) not in located.stdout and str(venv) in located.stdout
+    for table in ("environment.csv", "vessel.csv", "lift.csv"):
+        ours, theirs = read_csv(runs["checkout"] / table), read_csv(runs["wheel"] / table)
+        assert ours.keys() == theirs.keys()
+        for column in ours:
+            np.testing.assert_allclose(theirs[column], ours[column], rtol=0, atol=1e-9)
+    import json
+
+    verdicts = [json.loads((runs[n] / "summary.json").read_text())["status"] for n in runs]
+    assert verdicts == ["completed", "completed"]
