@@ -82,6 +82,17 @@ static void load(void)
     }
 }
 
+/* unloaded with this library, as the host unloads the FMU: pythonfmu's binary would
+   otherwise stay loaded and run its static destructors at the process's exit, after the
+   host's Python has been finalised (seen as glibc's "corrupted double-linked list") */
+__attribute__((destructor)) static void unload(void)
+{
+    if (runtime != NULL) {
+        dlclose(runtime);
+        runtime = NULL;
+    }
+}
+
 static void* symbol(const char* name)
 {
     load();
