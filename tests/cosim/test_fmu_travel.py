@@ -201,6 +201,22 @@ def test_the_environment_answers_a_moved_point_before_the_next_step(system_folde
                                       abs=1e-12)
 
 
+def _wire_tensions(execution, steps: int):
+    """The lift's wire tension after each of ``steps`` steps of a libcosim execution."""
+    import numpy as np
+    from libcosimpy.CosimObserver import CosimObserver
+
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer)
+    lift = execution.slave_index_from_instance_name("lift")
+    ref = {v.name.decode(): v.reference for v in execution.slave_variables(lift)}
+    out = []
+    for _ in range(steps):
+        assert execution.step()
+        out.append(observer.last_real_values(lift, [ref["wire_tension"]])[0])
+    return np.array(out)
+
+
 def test_every_group_is_connectable_by_a_variable_group_connection(system_folder, tmp_path):
     """The system written with VariableGroupConnections (constants, wave_count, waves, each
     query point's position and flow, the vessel's motion, the crane load) instead of its
@@ -212,7 +228,6 @@ def test_every_group_is_connectable_by_a_variable_group_connection(system_folder
 
     pytest.importorskip("libcosimpy")
     from libcosimpy.CosimExecution import CosimExecution
-    from libcosimpy.CosimObserver import CosimObserver
 
     folder = tmp_path / "groups"
     shutil.copytree(system_folder, folder)
@@ -222,20 +237,8 @@ def test_every_group_is_connectable_by_a_variable_group_connection(system_folder
                                     "lift": "lift.fmu"}, [], 0.01,
                           group_connections=build.system_group_connections())
 
-    def tensions(path):
-        execution = CosimExecution.from_osp_config_file(str(path))
-        observer = CosimObserver.create_last_value()
-        execution.add_observer(observer)
-        lift = execution.slave_index_from_instance_name("lift")
-        variables = {v.name.decode(): v.reference for v in execution.slave_variables(lift)}
-        out = []
-        for _ in range(30):
-            assert execution.step()
-            out.append(observer.last_real_values(lift, [variables["wire_tension"]])[0])
-        return np.array(out)
-
-    by_variables = tensions(structure)
-    by_groups = tensions(grouped)
+    by_variables = _wire_tensions(CosimExecution.from_osp_config_file(str(structure)), 30)
+    by_groups = _wire_tensions(CosimExecution.from_osp_config_file(str(grouped)), 30)
     assert by_variables.min() > 0.0
     np.testing.assert_array_equal(by_groups, by_variables)
 
@@ -432,7 +435,6 @@ def test_the_system_as_ssp_validates_and_runs_in_osp_cosim(tmp_path):
     from fmpy.ssp.simulation import simulate_ssp
     from fmpy.ssp.ssd import read_ssd
     from libcosimpy.CosimExecution import CosimExecution
-    from libcosimpy.CosimObserver import CosimObserver
 
     from seamujoco.cli import main
 
@@ -442,24 +444,14 @@ def test_the_system_as_ssp_validates_and_runs_in_osp_cosim(tmp_path):
     ssd = read_ssd(str(ssp), validate=True)
     assert {c.name for c in ssd.system.elements} == {"environment", "vessel", "lift"}
 
-    def tensions(execution):
-        observer = CosimObserver.create_last_value()
-        execution.add_observer(observer)
-        lift = execution.slave_index_from_instance_name("lift")
-        ref = {v.name.decode(): v.reference for v in execution.slave_variables(lift)}
-        out = []
-        for _ in range(20):
-            assert execution.step()
-            out.append(observer.last_real_values(lift, [ref["wire_tension"]])[0])
-        return np.array(out)
-
     unpacked = tmp_path / "ssp"
     with zipfile.ZipFile(ssp) as archive:
         archive.extractall(unpacked)
     # libcosimpy takes the step in nanoseconds
-    by_ssp = tensions(CosimExecution.from_ssp_file(str(unpacked), step_size=10_000_000))
-    by_structure = tensions(CosimExecution.from_osp_config_file(
-        str(folder / "OspSystemStructure.xml")))
+    by_ssp = _wire_tensions(CosimExecution.from_ssp_file(str(unpacked), step_size=10_000_000),
+                            20)
+    by_structure = _wire_tensions(CosimExecution.from_osp_config_file(
+        str(folder / "OspSystemStructure.xml")), 20)
     assert by_ssp.min() > 0.0
     np.testing.assert_array_equal(by_ssp, by_structure)
     with pytest.raises(Exception, match=r"fmi2DoStep failed with status 3 \(error\)"):
