@@ -60,6 +60,13 @@ UNITS = {"s": {"s": 1}, "m": {"m": 1}, "m/s": {"m": 1, "s": -1}, "m/s2": {"m": 1
 them alike)."""
 
 
+def cross(a, b) -> np.ndarray:
+    """a x b of two (3,) vectors (numpy's cross costs some 20 us a call on such small ones,
+    a fifth of a co-simulation step's Python)."""
+    return np.array((a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]))
+
+
 def wave_name(k: int, field: str) -> str:
     return f"wave_{k}.{field}"
 

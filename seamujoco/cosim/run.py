@@ -312,6 +312,40 @@ def _logged(structure: Structure) -> dict[str, list]:
             for name, vars_ in structure.variables.items()}
 
 
+class _LastValues:
+    """The last-value observer's reals of one simulator read straight into the rows of a
+    numpy table: libcosimc's cosim_observer_slave_get_real bound once and given addresses
+    (libcosimpy's last_real_values binds the C function and builds two ctypes arrays at
+    every call, and numpy's .ctypes costs as much again: a third of the co-simulation's
+    stepping)."""
+
+    def __init__(self, observer, slave: int, references: list[int], table) -> None:
+        import ctypes
+
+        import numpy as np
+        from libcosimpy import _internal
+
+        # a CDLL of its own: the argument types set here stay those of this reader
+        get = ctypes.CDLL(_internal.libcosimc()._name).cosim_observer_slave_get_real
+        get.restype = ctypes.c_int
+        get.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p, ctypes.c_size_t,
+                        ctypes.c_void_p]
+        self._get, self._slave = get, slave
+        self._observer = ctypes.cast(observer._CosimObserver__ptr, ctypes.c_void_p).value
+        self._refs = np.ascontiguousarray(references, dtype=np.uint32)
+        self._refs_at, self._count = self._refs.ctypes.data, len(references)
+        # row k's values (after its time) start at first + k * stride: the table is C-ordered
+        assert table.flags.c_contiguous and table.dtype == np.float64
+        self._table = table
+        self._first, self._stride = table.ctypes.data + 8, table.strides[0]
+
+    def into_row(self, k: int) -> None:
+        """Fill row k of the table (its columns after the first)."""
+        if self._get(self._observer, self._slave, self._refs_at, self._count,
+                     self._first + k * self._stride) != 0:
+            raise RuntimeError("OSP cosim's observer could not return the values")
+
+
 def _execute(structure: Structure, levels: dict, logged: dict[str, list], out: Path,
              step: float, steps: int, progress: bool | None, structure_for_run: Path) -> dict:
     """Step the system in OSP cosim ``steps`` times and write its CSVs (the ``logged``
@@ -331,8 +365,11 @@ def _execute(structure: Structure, levels: dict, logged: dict[str, list], out: P
     index = {name: execution.slave_index_from_instance_name(name)
              for name in structure.simulators}
     logged_refs = {name: [v.reference for v in variables] for name, variables in logged.items()}
-    # the rows of the whole run, made at the start (run_structure checked that they fit)
+    # the rows of the whole run, made at the start (run_structure checked that they fit):
+    # time, then the logged values, each row contiguous for the observer's reader
     rows = {name: np.empty((steps, 1 + len(refs))) for name, refs in logged_refs.items()}
+    readers = [_LastValues(observer, index[name], refs, rows[name])
+               for name, refs in logged_refs.items() if refs]
     duration = steps * step
     from seamujoco.progress import progress_bar
 
@@ -348,10 +385,10 @@ def _execute(structure: Structure, levels: dict, logged: dict[str, list], out: P
                 break
             done = k + 1
             t = done * step
-            for name, refs in logged_refs.items():
-                rows[name][k, 0] = t
-                if refs:
-                    rows[name][k, 1:] = observer.last_real_values(index[name], refs)
+            for table in rows.values():
+                table[k, 0] = t
+            for reader in readers:
+                reader.into_row(k)
             bar.advance_to(t)
     except KeyboardInterrupt:  # Ctrl-C or SIGTERM: what was computed is written, then 130
         status, failure = "interrupted", {"signal": "an interrupt", "time_s": done * step}

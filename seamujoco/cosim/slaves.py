@@ -23,6 +23,7 @@ from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, 
 from pythonfmu.enums import Fmi2Status
 
 from seamujoco.cosim import ports
+from seamujoco.cosim.ports import cross
 
 _OUT, _IN = Fmi2Causality.output, Fmi2Causality.input
 _DISCRETE, _CONTINUOUS = Fmi2Variability.discrete, Fmi2Variability.continuous
@@ -157,6 +158,7 @@ class _EnvironmentConsumer(_PortSlave):
     and current and wind at query points whose positions it sends (position feedback)."""
 
     def _consumer_ports(self, components: int, flow_points: tuple[str, ...]) -> None:
+        first = len(self.vars)  # the level 0 and 3 ports take the references from here on
         for name, unit, text in (*ports.CONSTANTS, *ports.SEA_SCALARS):
             self._real_port(name, _IN, unit, f"received: {text}", start=0.0,
                             variability=_DISCRETE)
@@ -165,6 +167,8 @@ class _EnvironmentConsumer(_PortSlave):
             for field, unit, text in ports.WAVE_FIELDS:
                 self._real_port(ports.wave_name(k, field), _IN, unit,
                                 f"received: wave component {k}, {text}", variability=_DISCRETE)
+        # their values (wave_count's reference a zero among them), compared at each step
+        self._content = slice(first, len(self.vars))
         for point in flow_points:
             for axis in ports.AXES:
                 self._real_port(f"{point}.{axis}", _OUT, "m",
@@ -212,8 +216,8 @@ class _EnvironmentConsumer(_PortSlave):
         from seamujoco.environment.wind import WindField
 
         constants, depth, build_up, w = self._received_content()
-        self._received = (constants.copy(), depth, build_up,
-                          {f: v.copy() for f, v in w.items()})
+        self._received = (self._real[self._content].copy(),
+                          self._integers[self.vr["wave_count"]])
         current, wind = flow
         env = Environment(
             Constants(*constants.tolist()),
@@ -232,11 +236,9 @@ class _EnvironmentConsumer(_PortSlave):
 
     def check_received(self) -> None:
         """The content received must stay the content used: else the fingerprint says so."""
-        constants, depth, build_up, w = self._received_content()
-        used_c, used_depth, used_build_up, used_w = self._received
-        same = (np.array_equal(constants, used_c) and depth == used_depth
-                and build_up == used_build_up and all(np.array_equal(w[f], used_w[f]) for f in w))
-        if not same:
+        values, count = self._received
+        if not (count == self._integers[self.vr["wave_count"]]
+                and np.array_equal(values, self._real[self._content])):
             self._strings[self.vr["environment_fingerprint_used"]] = "changed during the run"
 
     def flow(self, point: str) -> tuple[np.ndarray, np.ndarray]:
@@ -334,6 +336,7 @@ _MOTION = (("x", "m", "position of the vessel's reference point O, world x"),
            ("alpha_y", "rad/s2", "angular acceleration, world y"),
            ("alpha_z", "rad/s2", "angular acceleration, world z"))
 MOTION = tuple(f"vessel.{n}" for n, _u, _t in _MOTION)
+_CRANE_BASE = tuple(f"crane_base.{q}{a}" for q in ("", "v") for a in ports.AXES)
 CRANE_LOAD = tuple(f"crane_load.{n}" for n in ("fx", "fy", "fz", "mx", "my", "mz"))
 _CRANE_LOAD_TEXT = ("force of the lifting equipment on the vessel at the crane base, world x",
                     "... world y", "... world z", "moment about the crane base, world x",
@@ -401,6 +404,7 @@ class VesselSlave(_EnvironmentConsumer):
             self.set_value(name, value)
         self._points = {"hull_current": (x0, y0, -0.5 * self.config["draft"]),
                         "hull_wind": (x0, y0, self.config["wind_height"])}
+        self._point_names = tuple(f"{p}.{a}" for p in self._points for a in ports.AXES)
         for point, xyz in self._points.items():
             for axis, value in zip(ports.AXES, xyz, strict=True):
                 self.set_value(f"{point}.{axis}", value)
@@ -438,11 +442,11 @@ class VesselSlave(_EnvironmentConsumer):
         sim.hull.set_flow(current, wind)
         load = self.values(CRANE_LOAD)
         base = sim.data.site_xpos[self._base]
-        moment = load[3:] + np.cross(base - sim.position(), load[:3])
+        moment = load[3:] + cross(base - sim.position(), load[:3])
         sim.external[:3], sim.external[3:] = load[:3], moment
-        for _ in range(steps):
-            self.dp.step(self._k)
-            self._k += 1
+        from seamujoco.cosim.split import advance_hooked  # mujoco: not in the environment
+
+        self._k = advance_hooked(sim, self.dp, self._k, steps)
         self.time = current_time + step_size
         self._publish()
         return True
@@ -463,13 +467,10 @@ class VesselSlave(_EnvironmentConsumer):
         self.set_values(MOTION, motion)
         base_vel = np.zeros(6)
         mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, self._base, base_vel, 0)
-        for i, axis in enumerate(ports.AXES):
-            self.set_value(f"crane_base.{axis}", d.site_xpos[self._base][i])
-            self.set_value(f"crane_base.v{axis}", base_vel[3 + i])
-        for point, (_x, _y, z) in self._points.items():  # the query points follow the hull
-            self.set_value(f"{point}.x", pos[0])
-            self.set_value(f"{point}.y", pos[1])
-            self.set_value(f"{point}.z", z)
+        self.set_values(_CRANE_BASE, np.concatenate([d.site_xpos[self._base], base_vel[3:]]))
+        # the query points follow the hull at their depth and height
+        self.set_values(self._point_names, np.array([(pos[0], pos[1], z) for _x, _y, z in
+                                                     self._points.values()]).ravel())
         c = self.dp.controller
         if c.records:
             r = c.records[-1]
@@ -497,6 +498,10 @@ _LIFT_OUTPUTS = (("wire_tension", "N", "wire tension at the crane tip"),
                  ("crane_tip.y", "m", "crane tip, world y"),
                  ("crane_tip.z", "m", "crane tip, world z"),
                  ("wire_length", "m", "wire paid out"))
+
+
+_LIFT_NAMES = tuple(name for name, _unit, _text in _LIFT_OUTPUTS)
+_PAYLOAD_FLOW = tuple(f"payload_flow.{axis}" for axis in ports.AXES)
 
 
 class LiftSlave(_EnvironmentConsumer):
@@ -540,7 +545,7 @@ class LiftSlave(_EnvironmentConsumer):
 
             self.lift = DrivenLift(_scenario(self.resources),
                                    self.received_environment(self.flow("payload_flow")))
-            self.lift.follow(self.values(MOTION), 0.0)
+            self.lift.follow(self.values(MOTION))
         self.check_received()
         lift = self.lift
         lift.lift.set_flow(*self.flow("payload_flow"))
@@ -551,8 +556,6 @@ class LiftSlave(_EnvironmentConsumer):
 
     def _publish(self) -> None:
         out = self.lift.outputs()
-        for name, _unit, _text in _LIFT_OUTPUTS:
-            self.set_value(name, out[name])
+        self.set_values(_LIFT_NAMES, [out[name] for name in _LIFT_NAMES])
         self.set_values(CRANE_LOAD, self.lift.crane_load())
-        for axis in ports.AXES:
-            self.set_value(f"payload_flow.{axis}", out[f"payload.{axis}"])
+        self.set_values(_PAYLOAD_FLOW, [out[f"payload.{axis}"] for axis in ports.AXES])

@@ -10,6 +10,7 @@ import mujoco
 import numpy as np
 
 from seamujoco.control.dp_loop import DPSimulation
+from seamujoco.cosim.ports import cross
 from seamujoco.control.operator import LiftOperator
 from seamujoco.model import lift
 from seamujoco.plant import _step_kernel
@@ -19,6 +20,26 @@ from seamujoco.plant.plant import Plant
 # the lift model's vessel body tracks the received motion at this natural frequency (rad/s),
 # critically damped, on top of the feed-forward of the received acceleration
 _TRACKING = 30.0
+
+
+def advance_hooked(sim: Plant, hook, k: int, count: int) -> int:
+    """``count`` physics steps of ``sim`` from its step ``k``, with a step hook (the DP or
+    the lift's operator: before_steps, steps_free, after_steps, as the run's loop calls
+    them) acting before the steps where it must, the steps between in one kernel call (the
+    same outputs to the bit as one at a time). Returns the step after them; ValueError
+    where a step cannot be taken (a state no longer finite)."""
+    end = k + count
+    while k < end:
+        hook.before_steps(k)
+        ran, why, _ = sim.advance(int(min(end - k, hook.steps_free(k))))
+        taken = ran + (why == _step_kernel.AT_REST)
+        if taken == 0:
+            raise ValueError(f"the state is no longer finite at t = {sim.data.time:g} s"
+                             if why == _step_kernel.NON_FINITE else
+                             "the winch stopped at a limit its operator had let pass")
+        k += taken
+        hook.after_steps(k, taken)
+    return k
 
 
 def vessel_alone(sc, env) -> tuple[Plant, DPSimulation]:
@@ -53,64 +74,46 @@ class DrivenLift:
         m, d, h = sim.model, sim.data, sim.handles
         self.children = [b for b in range(m.nbody) if m.body_parentid[b] == h.body and b != h.body]
         self._base = h.sites[sc.crane.base_point]
-        self._kp, self._kv = _TRACKING**2, 2.0 * _TRACKING
         # the plant's step without the hull's loads (the vessel model has them), with the
         # tracking forces on the vessel's free joint (the first of the plant's RootBlocks)
-        self._qacc = np.zeros(6)
+        self._motion, self._start = np.zeros(19), np.zeros(1)
+        self._motion[3] = 1.0
         sim.hull_stage = None
-        sim.drive = _step_kernel.Drive(h.dof, self._qacc, sim.blocks.addresses[0], d.M,
-                                       d.qfrc_bias, d.qfrc_applied)
+        sim.drive = _step_kernel.Drive(h.qpos, h.dof, self._motion, self._start,
+                                       (_TRACKING**2, 2.0 * _TRACKING), d.qpos, d.qvel,
+                                       np.zeros(6), sim.blocks.addresses[0], d.M, d.qfrc_bias,
+                                       d.qfrc_applied)
 
-    def _reference(self, motion: np.ndarray, tau: float):
-        """Position, quaternion, linear and body angular velocity and acceleration at tau
-        seconds after the communication point."""
-        x0, q0, v0, w0, a0, al0 = (motion[0:3], motion[3:7], motion[7:10], motion[10:13],
-                                   motion[13:16], motion[16:19])
-        norm = np.linalg.norm(q0)
+    def _receive(self, motion: np.ndarray) -> None:
+        """The motion received now, its quaternion made of unit norm."""
+        norm = float(np.linalg.norm(motion[3:7]))
         if not norm > 0.0:
             raise ValueError("the received vessel orientation is not a quaternion (all zero)")
-        quat = q0 / norm
-        rot = np.zeros(9)
-        mujoco.mju_quat2Mat(rot, quat)
-        rot = rot.reshape(3, 3)
-        turn = rot.T @ (w0 * tau + 0.5 * al0 * tau * tau)
-        mujoco.mju_quatIntegrate(quat, turn, 1.0)
-        rot_now = np.zeros(9)
-        mujoco.mju_quat2Mat(rot_now, quat)
-        rot_now = rot_now.reshape(3, 3)
-        return (x0 + v0 * tau + 0.5 * a0 * tau * tau, quat, v0 + a0 * tau,
-                rot_now.T @ (w0 + al0 * tau), a0, rot_now.T @ al0)
+        self._motion[:] = motion
+        self._motion[3:7] /= norm
+        self._start[0] = self.sim.data.time
 
-    def follow(self, motion: np.ndarray, tau: float) -> None:
+    def follow(self, motion: np.ndarray) -> None:
         """Put the vessel body on the motion (at the start)."""
         m, d, h = self.sim.model, self.sim.data, self.sim.handles
-        x, q, v, wb, _a, _al = self._reference(motion, tau)
-        d.qpos[h.qpos:h.qpos + 3], d.qpos[h.qpos + 3:h.qpos + 7] = x, q
-        d.qvel[h.dof:h.dof + 3], d.qvel[h.dof + 3:h.dof + 6] = v, wb
+        self._receive(motion)
+        mo = self._motion
+        d.qpos[h.qpos:h.qpos + 7] = mo[:7]
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, mo[3:7])
+        d.qvel[h.dof:h.dof + 3] = mo[7:10]
+        d.qvel[h.dof + 3:h.dof + 6] = rot.reshape(3, 3).T @ mo[10:13]
         mujoco.mj_forward(m, d)
         self.lift.apply(d.time, step=False)
         mujoco.mj_rnePostConstraint(m, d)  # the static crane load, for the first exchange
 
-    def _drive(self, motion: np.ndarray, tau: float) -> None:
-        """The vessel body's acceleration in the coming step (the plant's drive stage makes
-        the generalised forces for it): the reference acceleration plus a critically damped
-        correction of the tracking error."""
-        d, h = self.sim.data, self.sim.handles
-        x, q, v, wb, a, alb = self._reference(motion, tau)
-        err_rot = np.zeros(3)
-        mujoco.mju_subQuat(err_rot, q, d.qpos[h.qpos + 3:h.qpos + 7])
-        self._qacc[:3] = (a + self._kv * (v - d.qvel[h.dof:h.dof + 3])
-                          + self._kp * (x - d.qpos[h.qpos:h.qpos + 3]))
-        self._qacc[3:] = alb + self._kv * (wb - d.qvel[h.dof + 3:h.dof + 6]) + self._kp * err_rot
-
     def advance(self, motion: np.ndarray, step: float) -> None:
-        """Step the lift over one communication step with the motion received at its start."""
-        sim = self.sim
-        m, d = sim.model, sim.data
-        for j in range(round(step / m.opt.timestep)):
-            self.operator.update()
-            self._drive(motion, j * m.opt.timestep)
-            sim.advance(1)
+        """Step the lift over one communication step with the motion received at its start
+        (the kernel extrapolates it at each physics step: _step_kernel.drive_reference_
+        kernel), as many steps in one call as the operator lets run free."""
+        m, d = self.sim.model, self.sim.data
+        self._receive(motion)
+        advance_hooked(self.sim, self.operator, 0, round(step / m.opt.timestep))
         mujoco.mj_rnePostConstraint(m, d)
 
     def crane_load(self) -> np.ndarray:
@@ -124,7 +127,7 @@ class DrivenLift:
             force += d.cfrc_int[b, 3:]
         centre = d.subtree_com[m.body_rootid[h.body]]
         base = d.site_xpos[self._base]
-        moment = torque + np.cross(centre - base, force)
+        moment = torque + cross(centre - base, force)
         return -np.concatenate([force, moment])
 
     def outputs(self) -> dict[str, float]:

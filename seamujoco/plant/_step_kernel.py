@@ -328,11 +328,21 @@ class Lift(NamedTuple):
 
 class Drive(NamedTuple):
     """A vessel body made to follow a motion (seamujoco.cosim.split.DrivenLift): its free
-    joint's first dof, the acceleration (6,) it is to have in this step, the addresses (6, 6)
-    of its block of M (lower triangle, RootBlocks.addresses) and MjData's M, qfrc_bias and
-    qfrc_applied: qfrc_applied = M_block qacc + qfrc_bias over its six dofs."""
+    joint's first qpos address and dof, the motion (19,) received at the communication point
+    (x, y, z, qw, qx, qy, qz, u, v, w, p, q, r, ax, ay, az, alpha_x, alpha_y, alpha_z of O,
+    world axes, the quaternion of unit norm), that point's time (1,) s, the tracking gains
+    (kp 1/s2, kv 1/s), MjData's qpos and qvel, the acceleration (6,) it is to have in this
+    step (written by drive_reference_kernel), the addresses (6, 6) of its block of M (lower
+    triangle, RootBlocks.addresses) and MjData's M, qfrc_bias and qfrc_applied:
+    qfrc_applied = M_block qacc + qfrc_bias over its six dofs."""
 
+    qpos_address: int
     dof: int
+    motion: np.ndarray
+    start: np.ndarray
+    gains: tuple[float, float]
+    qpos: np.ndarray
+    qvel: np.ndarray
     qacc: np.ndarray
     addresses: np.ndarray
     mass_matrix: np.ndarray
@@ -408,6 +418,74 @@ def lift_stage_kernel(t, dt, speed, lift, compensator):
 
 
 @cached_njit(refcounts=False)
+def _quat_multiply(a0, a1, a2, a3, b0, b1, b2, b3):
+    """The Hamilton product a b of quaternions (w, x, y, z)."""
+    return (a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3, a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
+            a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1, a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0)
+
+
+@cached_njit(refcounts=False)
+def _to_body(q0, q1, q2, q3, x, y, z):
+    """R(q)^T v: a world vector in the frame of the unit quaternion q (w, x, y, z)."""
+    return ((q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3) * x + 2.0 * (q1 * q2 + q0 * q3) * y
+            + 2.0 * (q1 * q3 - q0 * q2) * z,
+            2.0 * (q1 * q2 - q0 * q3) * x + (q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3) * y
+            + 2.0 * (q2 * q3 + q0 * q1) * z,
+            2.0 * (q1 * q3 + q0 * q2) * x + 2.0 * (q2 * q3 - q0 * q1) * y
+            + (q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3) * z)
+
+
+@cached_njit(refcounts=False)
+def drive_reference_kernel(drive, t):
+    """The driven body's acceleration in the step from t (s): the received motion
+    extrapolated tau = t - start seconds with its own accelerations,
+
+        x = x0 + v0 tau + a0 tau^2 / 2,   v = v0 + a0 tau,
+        q = q0 exp(R0^T (w0 tau + alpha0 tau^2 / 2) / 2)   (turned in its own frame),
+        omega_body = R^T (w0 + alpha0 tau),   alpha_body = R^T alpha0,
+
+    plus a critically damped correction of the tracking error (gains kp, kv):
+    qacc = a + kv (v - v_now) + kp (x - x_now), and for the rotation
+    alpha_body + kv (omega_body - omega_now) + kp theta, theta the rotation vector of
+    q_now^-1 q (MuJoCo's mju_subQuat, the free joint's angular dofs being in the body
+    frame)."""
+    m, qpos, qvel, qacc = drive.motion, drive.qpos, drive.qvel, drive.qacc
+    kp, kv = drive.gains
+    tau = t - drive.start[0]
+    p, dof = drive.qpos_address, drive.dof
+    w0, w1, w2, w3 = m[3], m[4], m[5], m[6]
+    # the turn from the communication point, in the body frame at it
+    t0, t1, t2 = _to_body(w0, w1, w2, w3, m[10] * tau + 0.5 * m[16] * tau * tau,
+                          m[11] * tau + 0.5 * m[17] * tau * tau,
+                          m[12] * tau + 0.5 * m[18] * tau * tau)
+    angle = math.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
+    if angle > 0.0:
+        s = math.sin(0.5 * angle) / angle
+        q0, q1, q2, q3 = _quat_multiply(w0, w1, w2, w3, math.cos(0.5 * angle), t0 * s,
+                                        t1 * s, t2 * s)
+    else:
+        q0, q1, q2, q3 = w0, w1, w2, w3
+    for i in range(3):
+        x = m[i] + m[7 + i] * tau + 0.5 * m[13 + i] * tau * tau
+        v = m[7 + i] + m[13 + i] * tau
+        qacc[i] = m[13 + i] + kv * (v - qvel[dof + i]) + kp * (x - qpos[p + i])
+    wb = _to_body(q0, q1, q2, q3, m[10] + m[16] * tau, m[11] + m[17] * tau,
+                  m[12] + m[18] * tau)
+    ab = _to_body(q0, q1, q2, q3, m[16], m[17], m[18])
+    # theta: q_now^-1 q as a rotation vector (the shorter way round)
+    d0, d1, d2, d3 = _quat_multiply(qpos[p + 3], -qpos[p + 4], -qpos[p + 5], -qpos[p + 6],
+                                    q0, q1, q2, q3)
+    half_sine = math.sqrt(d1 * d1 + d2 * d2 + d3 * d3)
+    theta = 2.0 * math.atan2(half_sine, d0)
+    if theta > math.pi:
+        theta -= 2.0 * math.pi
+    scale = theta / half_sine if half_sine > 0.0 else 0.0
+    for i in range(3):
+        qacc[3 + i] = (ab[i] + kv * (wb[i] - qvel[dof + 3 + i])
+                       + kp * scale * (d1, d2, d3)[i])
+
+
+@cached_njit(refcounts=False)
 def drive_kernel(drive):
     """The generalised forces on the driven body's dofs for its acceleration: M_block qacc +
     qfrc_bias (M symmetric, its lower triangle at drive.addresses)."""
@@ -437,7 +515,7 @@ def advance_kernel(n, t, dt, functions, model, data, qacc, qvel, blocks, thruste
        into M (lift); a passive compensator's gas spring (compensator);
     6. the factor of M brought up to date (mj_factorM where not blocks.exact), the
        constraints projected again (RootBlocks.refactor);
-    7. a driven body's forces (drive);
+    7. a driven body's forces for its received motion (drive);
     8. mj_step2; a non-finite acceleration stops before the step counts (NON_FINITE); a state
        with every velocity exactly zero stops once the step is taken, uncounted and before
        its extremes (AT_REST: MuJoCo resets a diverged state, which only Python can tell
@@ -480,6 +558,7 @@ def advance_kernel(n, t, dt, functions, model, data, qacc, qvel, blocks, thruste
             _call(factor, model, data)
         _call(project, model, data)
         if drive is not None:
+            drive_reference_kernel(drive, t)
             drive_kernel(drive)
         if prepare_only:
             return 0, PREPARED, t
