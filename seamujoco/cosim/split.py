@@ -10,8 +10,8 @@ import mujoco
 import numpy as np
 
 from seamujoco.control.dp_loop import DPSimulation
-from seamujoco.cosim.ports import cross
 from seamujoco.control.operator import LiftOperator
+from seamujoco.cosim.ports import cross
 from seamujoco.model import lift
 from seamujoco.plant import _step_kernel
 from seamujoco.plant.from_scenario import build_plant, dp_for, vessel_for
