@@ -65,6 +65,18 @@ def internal_steps(step_size: float, timestep: float) -> int:
     return steps
 
 
+def _freeze_garbage_collection() -> None:
+    """Once a model is built: the objects made so far (the models, numba's and MuJoCo's
+    modules) left out of Python's garbage collection, which otherwise scans them all at
+    each full collection (a tenth of a co-simulation's stepping: the DP's records grow
+    each control instant and so call for full collections). gc.freeze: the host's
+    objects too, where the host is Python; they are only never scanned, still freed by
+    their reference counts."""
+    import gc
+
+    gc.freeze()
+
+
 def hold(namespace: dict) -> None:
     """Keep a reference to an FMU loader's module dict for each time pythonfmu's runtime
     executes the loader (see seamujoco.cosim.build._loader): its findClass releases one
@@ -234,12 +246,75 @@ class _EnvironmentConsumer(_PortSlave):
             w["phase"], build_up)
         return env
 
+    def received_changed(self) -> bool:
+        """Whether the content received now differs from the content used."""
+        values, count = self._received
+        return not (count == self._integers[self.vr["wave_count"]]
+                    and np.array_equal(values, self._real[self._content]))
+
     def check_received(self) -> None:
         """The content received must stay the content used: else the fingerprint says so."""
-        values, count = self._received
-        if not (count == self._integers[self.vr["wave_count"]]
-                and np.array_equal(values, self._real[self._content])):
+        if self.received_changed():
             self._strings[self.vr["environment_fingerprint_used"]] = "changed during the run"
+
+    # ---- the start and the steps (the models' own parts: _prepare, _advance, _publish) -----
+    started = False  # whether the first step has been taken
+    _unprepared = None  # the line of a start that failed before the first step
+
+    def inputs_ready(self) -> bool:
+        """Whether what the model needs to start has been received (the constants)."""
+        return self.missing_inputs() is None
+
+    def _prepare(self) -> None:
+        """Before the first step, with the inputs ready: the model built on what it has
+        received (again where that changed), its outputs its start state."""
+        raise NotImplementedError
+
+    def _prepared_quietly(self) -> None:
+        """The start prepared as soon as the inputs are there, so that a master reading the
+        outputs in initialisation (libcosim iterates set and get there) passes each model's
+        start state on to the next, the lift the vessel's motion and the vessel the lift's
+        load; an error is logged once and said again at the first step."""
+        if self.started or self._unprepared is not None or not self.inputs_ready():
+            return
+        try:
+            self._prepare()
+        except Exception as exc:  # said again, as the step's error, at the first step
+            self._unprepared = " ".join(f"{type(exc).__name__}: {exc}".split())[:MAX_LOGGED]
+            self.log(f"the model could not start: {self._unprepared}", Fmi2Status.error)
+
+    def get_real(self, vrs):
+        if not self.started:
+            self._prepared_quietly()
+        return super().get_real(vrs)
+
+    def exit_initialization_mode(self):
+        self._prepared_quietly()
+
+    def refusal(self, step_size: float) -> str | None:
+        """The line refusing a step: one the model cannot take exactly, or a first step
+        before the constants arrived (a division by a zero density otherwise)."""
+        try:
+            internal_steps(step_size, self.timestep)
+        except ValueError as exc:
+            return str(exc)
+        return None if self.started else self.missing_inputs()
+
+    @reported
+    def do_step(self, current_time, step_size):
+        refusal = self.refusal(step_size)
+        if refusal is not None:  # one line; pythonfmu returns fmi2Discard, the loader Error
+            self.log(refusal, Fmi2Status.error)
+            return False
+        if not self.started:
+            self._prepare()
+            _freeze_garbage_collection()
+            self.started = True
+        self.check_received()
+        self._advance(step_size)
+        self.time = current_time + step_size
+        self._publish()
+        return True
 
     def flow(self, point: str) -> tuple[np.ndarray, np.ndarray]:
         """Current and wind (3,) each, m/s, received for a query point."""
@@ -412,31 +487,22 @@ class VesselSlave(_EnvironmentConsumer):
     def setup_experiment(self, start_time, stop_time, tolerance):
         self.time = float(start_time)
 
-    def _build(self) -> None:
-        """At the first step: the inputs hold what the master passed on at initialisation."""
+    def _prepare(self) -> None:
         from seamujoco.cosim.split import vessel_alone
 
+        if self.sim is not None and not self.received_changed():
+            return
         sc = _scenario(self.resources)
         env = self.received_environment(self.flow("hull_current"))
         self.sim, self.dp = vessel_alone(sc, env)
         self._base = self.sim.handles.sites[sc.crane.base_point]
         self._k = 0
+        self._publish()
 
-    @reported
-    def do_step(self, current_time, step_size):
-        try:
-            steps = internal_steps(step_size, self.timestep)
-        except ValueError as exc:  # refused in one line: pythonfmu returns fmi2Discard
-            self.log(str(exc), Fmi2Status.error)
-            return False
-        if self.sim is None:
-            missing = self.missing_inputs()
-            if missing is not None:  # a clear line, not a division by a zero density
-                self.log(missing, Fmi2Status.error)
-                return False
-            self._build()
+    def _advance(self, step_size: float) -> None:
+        from seamujoco.cosim.split import advance_hooked  # mujoco: not in the environment
+
         sim = self.sim
-        self.check_received()
         current, _ = self.flow("hull_current")
         _, wind = self.flow("hull_wind")
         sim.hull.set_flow(current, wind)
@@ -444,12 +510,8 @@ class VesselSlave(_EnvironmentConsumer):
         base = sim.data.site_xpos[self._base]
         moment = load[3:] + cross(base - sim.position(), load[:3])
         sim.external[:3], sim.external[3:] = load[:3], moment
-        from seamujoco.cosim.split import advance_hooked  # mujoco: not in the environment
-
-        self._k = advance_hooked(sim, self.dp, self._k, steps)
-        self.time = current_time + step_size
-        self._publish()
-        return True
+        self._k = advance_hooked(sim, self.dp, self._k, internal_steps(step_size,
+                                                                       self.timestep))
 
     def _publish(self) -> None:
         import mujoco
@@ -529,33 +591,30 @@ class LiftSlave(_EnvironmentConsumer):
     def setup_experiment(self, start_time, stop_time, tolerance):
         self.time = float(start_time)
 
-    @reported
-    def do_step(self, current_time, step_size):
-        try:
-            internal_steps(step_size, self.timestep)
-        except ValueError as exc:
-            self.log(str(exc), Fmi2Status.error)
-            return False
-        if self.lift is None:  # at the first step, with the inputs passed on at initialisation
-            missing = self.missing_inputs()
-            if missing is not None:
-                self.log(missing, Fmi2Status.error)
-                return False
-            from seamujoco.cosim.split import DrivenLift
+    def inputs_ready(self) -> bool:
+        return super().inputs_ready() and bool(np.any(self.values(MOTION[3:7])))
 
+    def _prepare(self) -> None:
+        """The lift built on what it received (again where that changed), and started on
+        the latest received vessel motion (again where that changed)."""
+        from seamujoco.cosim.split import DrivenLift
+
+        motion = self.values(MOTION)
+        if self.lift is None or self.received_changed():
             self.lift = DrivenLift(_scenario(self.resources),
                                    self.received_environment(self.flow("payload_flow")))
-            self.lift.follow(self.values(MOTION))
-        self.check_received()
-        lift = self.lift
-        lift.lift.set_flow(*self.flow("payload_flow"))
-        lift.advance(self.values(MOTION), step_size)
-        self.time = current_time + step_size
-        self._publish()
-        return True
+            self._started_on = None
+        if self._started_on is None or not np.array_equal(motion, self._started_on):
+            self.lift.follow(motion)
+            self._started_on = motion
+            self._publish()
+
+    def _advance(self, step_size: float) -> None:
+        self.lift.lift.set_flow(*self.flow("payload_flow"))
+        self.lift.advance(self.values(MOTION), step_size)
 
     def _publish(self) -> None:
-        out = self.lift.outputs()
-        self.set_values(_LIFT_NAMES, [out[name] for name in _LIFT_NAMES])
+        out = self.lift.outputs()  # in the order of _LIFT_NAMES (split.OUTPUTS)
+        self.set_values(_LIFT_NAMES, out)
         self.set_values(CRANE_LOAD, self.lift.crane_load())
-        self.set_values(_PAYLOAD_FLOW, [out[f"payload.{axis}"] for axis in ports.AXES])
+        self.set_values(_PAYLOAD_FLOW, out[1:4])  # asked for where the payload is

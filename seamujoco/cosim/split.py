@@ -74,6 +74,7 @@ class DrivenLift:
         m, d, h = sim.model, sim.data, sim.handles
         self.children = [b for b in range(m.nbody) if m.body_parentid[b] == h.body and b != h.body]
         self._base = h.sites[sc.crane.base_point]
+        self._outputs = np.zeros(len(OUTPUTS))
         # the plant's step without the hull's loads (the vessel model has them), with the
         # tracking forces on the vessel's free joint (the first of the plant's RootBlocks)
         self._motion, self._start = np.zeros(19), np.zeros(1)
@@ -94,16 +95,20 @@ class DrivenLift:
         self._start[0] = self.sim.data.time
 
     def follow(self, motion: np.ndarray) -> None:
-        """Put the vessel body on the motion (at the start)."""
+        """Start on the motion: the vessel body put on it, the lift hung from it as a run
+        starts on a moving vessel (Plant.hang_lift_on_vessel: the wire plumb from the
+        displaced tip, settled, the payload with the hook's velocity), so that the first
+        steps see no jump of the crane under a payload at rest."""
         m, d, h = self.sim.model, self.sim.data, self.sim.handles
         self._receive(motion)
         mo = self._motion
         d.qpos[h.qpos:h.qpos + 7] = mo[:7]
         rot = np.zeros(9)
         mujoco.mju_quat2Mat(rot, mo[3:7])
-        d.qvel[h.dof:h.dof + 3] = mo[7:10]
-        d.qvel[h.dof + 3:h.dof + 6] = rot.reshape(3, 3).T @ mo[10:13]
+        hull_rate = rot.reshape(3, 3).T @ mo[10:13]
+        d.qvel[h.dof:h.dof + 3], d.qvel[h.dof + 3:h.dof + 6] = mo[7:10], hull_rate
         mujoco.mj_forward(m, d)
+        self.sim.hang_lift_on_vessel(hull_rate)
         self.lift.apply(d.time, step=False)
         mujoco.mj_rnePostConstraint(m, d)  # the static crane load, for the first exchange
 
@@ -130,19 +135,29 @@ class DrivenLift:
         moment = torque + cross(centre - base, force)
         return -np.concatenate([force, moment])
 
-    def outputs(self) -> dict[str, float]:
-        sim = self.sim
-        ch = self.lift.channels()
-        return {"wire_tension": lift.wire_tension(sim.data, self.lift.handles),
-                "payload.x": ch["payload_x_m"], "payload.y": ch["payload_y_m"],
-                "payload.z": ch["payload_z_m"], "payload.vx": ch["payload_vx_m_s"],
-                "payload.vy": ch["payload_vy_m_s"], "payload.vz": ch["payload_vz_m_s"],
-                "payload.depth": ch["payload_depth_m"],
-                "payload.submerged_fraction": ch["submerged_fraction"],
-                "payload.buoyancy": ch["buoyancy_N"],
-                "payload.wave_force_x": ch["wave_force_x_N"],
-                "payload.wave_force_y": ch["wave_force_y_N"],
-                "payload.wave_force_z": ch["wave_force_z_N"],
-                "payload.slamming": ch["slamming_force_N"],
-                "crane_tip.x": ch["crane_tip_x_m"], "crane_tip.y": ch["crane_tip_y_m"],
-                "crane_tip.z": ch["crane_tip_z_m"], "wire_length": self.lift.length}
+    def outputs(self) -> np.ndarray:
+        """The lift's outputs after a step, in the order of ``OUTPUTS`` (the same numbers as
+        the run's channels of those names, read straight from the arrays: building the
+        channels' table cost a sixth of the lift's step)."""
+        m, d, h = self.sim.model, self.sim.data, self.lift.handles
+        o = self.lift.outputs[0]
+        q = m.jnt_qposadr[m.body_jntadr[h.payload]]
+        mujoco.mj_kinematics(m, d)  # the tip where it is now, not at the step's start
+        values = self._outputs
+        values[0] = lift.wire_tension(d, h)
+        values[1:4] = d.qpos[q:q + 3]
+        values[4:7] = d.qvel[h.payload_dof:h.payload_dof + 3]
+        values[7:14] = (o["depth_m"], o["submerged_fraction"], o["buoyancy_N"], o["wave_x_N"],
+                        o["wave_y_N"], o["wave_z_N"], o["slamming_N"])
+        values[14:17] = d.site_xpos[h.tip_site]
+        values[17] = self.lift.length
+        return values
+
+
+# DrivenLift.outputs, by the co-simulation's port names (their channels in seamujoco run:
+# wire_tension_N, payload_x_m ..., payload_depth_m, submerged_fraction, buoyancy_N,
+# wave_force_x_N ..., slamming_force_N, crane_tip_x_m ...; wire_length the winch's length)
+OUTPUTS = ("wire_tension", "payload.x", "payload.y", "payload.z", "payload.vx", "payload.vy",
+           "payload.vz", "payload.depth", "payload.submerged_fraction", "payload.buoyancy",
+           "payload.wave_force_x", "payload.wave_force_y", "payload.wave_force_z",
+           "payload.slamming", "crane_tip.x", "crane_tip.y", "crane_tip.z", "wire_length")

@@ -245,14 +245,10 @@ class Plant(SteppedModel):
         """Put the vessel on its linear steady-state response to the sea's components at
         t = 0 (seamujoco.hydro.rao.steady_state: motions, velocities and radiation states of
         this time-domain model's own frequency response), so that a run starts without the
-        transient of a vessel at rest in a developed sea. The lift moves with the vessel: the
-        crane rigidly; the wire hangs plumb from the displaced tip and translates with it
-        without turning with the hull (its top ball joint takes the hull's angular velocity
-        back: a pendulum does not follow motions far above its own frequency); the lift
-        settles on its loads and the payload gets the hook's velocity. extra_stiffness
-        (6, 6): springs the run adds (a soft mooring), which also hold the static offset of
-        the waves' mean drift."""
-        m, d, h = self.model, self.data, self.handles
+        transient of a vessel at rest in a developed sea; the lift started on that motion
+        (hang_lift_on_vessel). extra_stiffness (6, 6): springs the run adds (a soft
+        mooring), which also hold the static offset of the waves' mean drift."""
+        d, h = self.data, self.handles
         spec = self.vessel.settings
         heading = spec.initial_heading_rad
         x0, v0, states = rao.steady_state(self.vessel, self.env.waves, heading,
@@ -266,6 +262,17 @@ class Plant(SteppedModel):
         d.qvel[h.dof:h.dof + 3] = [c * v0[0] - s * v0[1], s * v0[0] + c * v0[1], v0[2]]
         d.qvel[h.dof + 3:h.dof + 6] = v0[3:]
         self.hull.radiation_state[:] = states
+        self.hang_lift_on_vessel(v0[3:])
+
+    def hang_lift_on_vessel(self, hull_rate: np.ndarray) -> None:
+        """The lift started on the vessel's present motion (its free joint's qpos and qvel
+        set; hull_rate (3,) rad/s its angular velocity, body axes): the crane moves rigidly
+        with the hull; the wire hangs plumb from the displaced tip and translates with it
+        without turning with the hull (its top ball joint takes the hull's angular velocity
+        back: a pendulum does not follow motions far above its own frequency); the lift
+        settles on its loads and the payload gets the hook's velocity. A payload on the
+        deck settles there with its rigging slack, moving with the deck."""
+        m, d, h = self.model, self.data, self.handles
         on_deck = self.lift is not None and self.lift.parameters.deck_origin is not None
         if on_deck:  # the payload on the deck, its rigging slack over it: all move as one
             self.lift.settle()
@@ -281,7 +288,7 @@ class Plant(SteppedModel):
             q = m.jnt_qposadr[swing]
             d.qpos[q:q + 4] = plumb
             self.lift.settle()
-            hull_rate = d.xmat[h.body].reshape(3, 3) @ v0[3:]  # world axes
+            hull_rate = d.xmat[h.body].reshape(3, 3) @ hull_rate  # world axes
             adr = m.jnt_dofadr[swing]
             d.qvel[adr:adr + 3] = -d.xmat[top].reshape(3, 3).T @ hull_rate
             mujoco.mj_forward(m, d)

@@ -378,3 +378,31 @@ def test_fmu_components_outside_the_realised_sea_are_one_line(tmp_path, capsys, 
     assert err.count("\n") == 1, err
     assert f"--components = {components}: must be between {least} and the 24" in err
     assert not list(tmp_path.iterdir())
+
+
+def test_the_lift_fmus_outputs_are_the_runs_channels_of_the_same_state():
+    """DrivenLift.outputs, read straight from the arrays in the order of the lift FMU's
+    ports, against the run's own channels (LiftLoads.channels) of the same state after a
+    few steps on a moving vessel: the same numbers to the bit, the ports in that order."""
+    from seamujoco.cosim import slaves, split
+
+    sc = load_scenario(WAVEZONE)
+    lift = split.DrivenLift(sc, Environment.realise(sc))
+    motion = np.zeros(19)
+    motion[3], motion[9], motion[10] = 1.0, 0.2, 0.01  # heaving at 0.2 m/s, rolling
+    lift.follow(motion)
+    for _ in range(5):
+        lift.advance(motion, 0.01)
+    out = dict(zip(split.OUTPUTS, lift.outputs(), strict=True))
+    channels = lift.lift.channels()
+    names = {"wire_tension": "wire_tension_N", "payload.depth": "payload_depth_m",
+             "payload.submerged_fraction": "submerged_fraction",
+             "payload.buoyancy": "buoyancy_N", "payload.slamming": "slamming_force_N"}
+    for axis in "xyz":
+        names |= {f"payload.{axis}": f"payload_{axis}_m", f"payload.v{axis}": f"payload_v{axis}_m_s",
+                  f"payload.wave_force_{axis}": f"wave_force_{axis}_N",
+                  f"crane_tip.{axis}": f"crane_tip_{axis}_m"}
+    for port, channel in names.items():
+        assert out[port] == channels[channel], port
+    assert out["wire_length"] == lift.lift.length
+    assert split.OUTPUTS == tuple(name for name, _u, _t in slaves._LIFT_OUTPUTS)

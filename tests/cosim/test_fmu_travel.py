@@ -137,6 +137,30 @@ def test_a_consumer_stepped_without_its_constants_says_so(system_folder, tmp_pat
     assert "g = 0" in message and "rho_water = 0" in message and "\n" not in message
 
 
+def test_the_co_simulated_lift_starts_on_the_vessels_start_motion(tmp_path):
+    """Each consumer's outputs are its start state as soon as its inputs are there in
+    initialisation (libcosim iterates set and get there): the vessel's steady-state start
+    reaches the lift before its first step, and the lift's static load the vessel. The
+    paper's wave-zone case in OSP cosim then starts as the monolithic run does: the wire
+    tension over the first 3 s stays within the run's own range widened by a tenth of its
+    mean (before: the lift started under a vessel at rest, which then jumped to its moving
+    start: the wire went slack at 185 N and snatched to 198 kN)."""
+    import seamujoco
+    from seamujoco.cosim.run import run_structure
+    from seamujoco.io.files import read_csv
+
+    sc = load_scenario(ROOT / "scenarios" / "paper_wavezone_hs1_tp7.toml").model_copy(
+        update={"duration_s": 3.0})
+    assert sc.starts_on_steady_state()
+    mono = seamujoco.run(sc, tmp_path / "mono", plots=False).tables["crane"]["wire_tension_N"]
+    build.system(sc, tmp_path / "system")
+    assert run_structure(tmp_path / "system", tmp_path / "cosim",
+                         progress=False)["status"] == "completed"
+    tension = read_csv(tmp_path / "cosim" / "lift.csv")["wire_tension"]
+    band = 0.1 * mono.mean()
+    assert mono.min() - band < tension.min() and tension.max() < mono.max() + band
+
+
 def test_the_model_description_names_its_execution_tool(system_folder):
     import seamujoco
 
@@ -369,7 +393,7 @@ def test_a_model_error_is_fmi2_error_with_its_line_logged(system_folder, tmp_pat
     def broken(self):
         raise RuntimeError("the hull's database\nwas unreadable")
 
-    monkeypatch.setattr(slaves.VesselSlave, "_build", broken)
+    monkeypatch.setattr(slaves.VesselSlave, "_prepare", broken)
     assert slave.do_step(0.0, 0.01) is False
     (line,) = [m.msg for m in slave.log_queue]
     assert line == ("RuntimeError at t = 0.0 s: the hull's database was unreadable")
