@@ -7,25 +7,31 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 OUT    ?= out
 
-.PHONY: demo test test-slow install gl clean
+.PHONY: demo test test-slow install debs clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 
-install: $(BIN)/python gl
+install: $(BIN)/python debs
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[dev,cosim]'
 
-# OSMesa, the off-screen OpenGL of the renders (Debian package libosmesa6): said before it
-# is installed, nothing already there upgraded, the package lists refreshed only if needed
-gl:
-	@ldconfig -p | grep -q libOSMesa || { command -v apt-get >/dev/null && { \
+# Debian packages, each said before it is installed, nothing already there upgraded, the
+# package lists refreshed only if needed: libosmesa6, the off-screen OpenGL of the renders;
+# libtbb12, which ecos (the cross-engine co-simulation test, make test-slow) links
+define deb
+	@ldconfig -p | grep -q $(1) || { command -v apt-get >/dev/null && { \
 	  sudo=$$([ "$$(id -u)" = 0 ] || echo sudo); \
-	  echo "installing libosmesa6 (off-screen OpenGL for the renders) with apt-get"; \
-	  $$sudo apt-get install -y -q --no-upgrade libosmesa6 >/dev/null 2>&1 || \
+	  echo "installing $(2) ($(3)) with apt-get"; \
+	  $$sudo apt-get install -y -q --no-upgrade $(2) >/dev/null 2>&1 || \
 	  { $$sudo apt-get update -q >/dev/null && \
-	    $$sudo apt-get install -y -q --no-upgrade libosmesa6 >/dev/null; }; }; } || \
-	  echo "note: install libosmesa6 for the renders (MUJOCO_GL=osmesa)"
+	    $$sudo apt-get install -y -q --no-upgrade $(2) >/dev/null; }; }; } || \
+	  echo "note: install $(2) for $(3)"
+endef
+
+debs:
+	$(call deb,libOSMesa,libosmesa6,off-screen OpenGL for the renders: MUJOCO_GL=osmesa)
+	$(call deb,libtbb.so.12,libtbb12,the ecos co-simulation engine of the cross-engine test)
 
 demo: install
 	mkdir -p $(OUT)

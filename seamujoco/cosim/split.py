@@ -75,6 +75,11 @@ class DrivenLift:
         self.children = [b for b in range(m.nbody) if m.body_parentid[b] == h.body and b != h.body]
         self._base = h.sites[sc.crane.base_point]
         self._outputs = np.zeros(len(OUTPUTS))
+        # the state as built, which each start on a motion begins from: a lift placed on
+        # one motion and then another before its first step (a master's initialisation
+        # iterations) starts as one placed on the last alone, to the bit
+        self._built = np.empty(mujoco.mj_stateSize(m, mujoco.mjtState.mjSTATE_INTEGRATION))
+        mujoco.mj_getState(m, d, self._built, mujoco.mjtState.mjSTATE_INTEGRATION)
         # the plant's step without the hull's loads (the vessel model has them), with the
         # tracking forces on the vessel's free joint (the first of the plant's RootBlocks)
         self._motion, self._start = np.zeros(19), np.zeros(1)
@@ -100,6 +105,7 @@ class DrivenLift:
         displaced tip, settled, the payload with the hook's velocity), so that the first
         steps see no jump of the crane under a payload at rest."""
         m, d, h = self.sim.model, self.sim.data, self.sim.handles
+        mujoco.mj_setState(m, d, self._built, mujoco.mjtState.mjSTATE_INTEGRATION)
         self._receive(motion)
         mo = self._motion
         d.qpos[h.qpos:h.qpos + 7] = mo[:7]
