@@ -1,4 +1,5 @@
-"""seamujoco: offshore crane lifts through the splash zone (run, study, render, sea, hull, fmu, cosim).
+"""seamujoco: offshore crane lifts through the splash zone (run, study, render, sea, hull, fmu, cosim,
+cosim-check).
 
 Bad input ends with one line on stderr and exit code 2; no traceback.
 """
@@ -550,6 +551,22 @@ def _cmd_cosim(args: argparse.Namespace) -> int:
     return 0 if s["status"] == "completed" else 1
 
 
+def _cmd_cosim_check(args: argparse.Namespace) -> int:
+    from seamujoco.cosim.check import check_results
+
+    s = check_results(Path(args.system), Path(args.results))
+    models = ", ".join(f"{n} level {m['level']}" for n, m in s["models"].items()
+                       if m["level"] is not None)
+    agree = "every model used" if s["status"] == "completed" else "not every model used"
+    print(f"{s['status']}: {agree} the shared environment {s['environment']} "
+          f"(port fingerprint {str(s['port_fingerprint'])[:16]}...) in {args.results}")
+    print(f"  co-simulation level {s['cosimulation_level']['level']} "
+          f"({s['cosimulation_level']['level_name']}): {models}")
+    if s["failure"]:
+        print(f"  {_failure_line(s['status'], s['failure'])}", file=sys.stderr)
+    return 0 if s["status"] == "completed" else 1
+
+
 def _workers(text: str) -> int:
     try:
         value = int(text)
@@ -666,6 +683,14 @@ def build_parser() -> argparse.ArgumentParser:
     cosim.add_argument("--duration", type=float, help="simulated time, s (default: the "
                        "scenario's)")
     cosim.set_defaults(func=_cmd_cosim)
+
+    check = sub.add_parser("cosim-check", help="the fingerprint verdict and levels of "
+                           "seamujoco cosim on a run by another engine (its CSV results)")
+    check.add_argument("system", help="folder with OspSystemStructure.xml and the FMUs")
+    check.add_argument("results", help="the engine's CSV results: a file, or a folder with "
+                       "one per model (OSP cosim's file observer); the string outputs "
+                       "recorded")
+    check.set_defaults(func=_cmd_cosim_check)
 
     payload = sub.add_parser("payload", help="the payload: its parts, mass and added mass")
     payload_sub = payload.add_subparsers(dest="payload_command", required=True,

@@ -397,7 +397,7 @@ def _execute(structure: Structure, levels: dict, logged: dict[str, list], out: P
     cpu, wall = time.process_time() - cpu0, time.perf_counter() - wall0
     fingerprints = {}
     for name, vars_ in structure.variables.items():
-        for var_name in ("fingerprint", "environment_fingerprint", "environment_fingerprint_used"):
+        for var_name in FINGERPRINT_PORTS:
             var = vars_.get(var_name)
             if var is not None and var.causality == "output":
                 value = observer.last_string_values(index[name], [var.reference])[0]
@@ -410,6 +410,27 @@ def _execute(structure: Structure, levels: dict, logged: dict[str, list], out: P
             values = rows[name][:done]
             write_csv(out / f"{name}.csv", {"time_s": values[:, 0], **{
                 v.name: values[:, i + 1] for i, v in enumerate(variables)}}, digits=17)
+    verdict = fingerprint_verdict(structure, levels, fingerprints, status, failure)
+    summary = {"status": verdict.pop("status"), "failure": verdict.pop("failure"),
+               "simulated_s": done * step, "communication_step_s": step, "cpu_s": cpu,
+               "wall_s": wall, **verdict}
+    write_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")  # last
+    if status == "interrupted":
+        raise KeyboardInterrupt(f"{done * step:g} s co-simulated, written to {out}")
+    return summary
+
+
+FINGERPRINT_PORTS = ("fingerprint", "environment_fingerprint", "environment_fingerprint_used")
+
+
+def fingerprint_verdict(structure: Structure, levels: dict, fingerprints: dict[str, dict],
+                        status: str = "completed", failure: dict | None = None) -> dict:
+    """The paper's check on what each model reported (``fingerprints``: by simulator, its
+    FINGERPRINT_PORTS' values at the end): a run that completed fails where a consumer's
+    environment_fingerprint_used is not the environment's port fingerprint (another
+    realisation, or "changed during the run"). Returns status, failure, the environment,
+    its fingerprints, each model's level and fingerprint used, the co-simulation's level
+    (``levels``: detect_levels)."""
     env = levels["environment"]
     shared = fingerprints.get(env, {}).get("fingerprint")
     mismatched = [name for name, f in fingerprints.items()
@@ -418,10 +439,8 @@ def _execute(structure: Structure, levels: dict, logged: dict[str, list], out: P
         status = "failed"
         failure = {"reason": "a model used another environment than the shared one",
                    "models": mismatched}
-    summary = {
-        "status": status, "failure": failure, "simulated_s": done * step,
-        "communication_step_s": step,
-        "cpu_s": cpu, "wall_s": wall, "environment": env,
+    return {
+        "status": status, "failure": failure, "environment": env,
         "environment_fingerprint": fingerprints.get(env, {}).get("environment_fingerprint"),
         "port_fingerprint": shared,
         "models": {name: {**levels["models"].get(name, {"level": None,
@@ -431,10 +450,6 @@ def _execute(structure: Structure, levels: dict, logged: dict[str, list], out: P
                    for name in structure.simulators if name != env},
         "cosimulation_level": levels["cosimulation_level"],
     }
-    write_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")  # last
-    if status == "interrupted":
-        raise KeyboardInterrupt(f"{done * step:g} s co-simulated, written to {out}")
-    return summary
 
 
 def _with_step(structure: Structure, step: float, folder: Path) -> Path:

@@ -322,6 +322,67 @@ def test_a_consumer_fed_another_realisation_fails_the_run(quick_system, tmp_path
     assert summary["simulated_s"] == pytest.approx(0.2)  # every step ran; the check failed it
     assert summary["models"]["lift"]["level"] == 2  # no wave component connected
     assert summary["models"]["vessel"]["fingerprint_used"] == summary["port_fingerprint"]
+    # the same system run by OSP cosim's own file observer (not seamujoco cosim): the check
+    # of its CSVs gives the same verdict
+    _assert_same_verdict(tmp_path, summary, _file_observer_results(tmp_path, tmp_path / "fo"))
+
+
+def _file_observer_results(folder: Path, out: Path, steps: int = 20) -> Path:
+    """The system run as another engine's user would: libcosim with its file observer
+    (one CSV per simulator, every variable, strings included), not seamujoco cosim."""
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
+
+    out.mkdir()
+    execution = CosimExecution.from_osp_config_file(str(folder / "OspSystemStructure.xml"))
+    observer = CosimObserver.create_to_dir(str(out))
+    execution.add_observer(observer)
+    assert execution.step(steps)
+    del execution, observer  # the files closed
+    return out
+
+
+def _assert_same_verdict(system: Path, summary: dict, results: Path) -> None:
+    from seamujoco.cosim.check import check_results
+
+    verdict = check_results(system, results)
+    for key in ("status", "failure", "environment", "environment_fingerprint",
+                "port_fingerprint", "models", "cosimulation_level"):
+        assert verdict[key] == summary[key], key
+
+
+def test_cosim_check_gives_the_verdict_of_seamujoco_cosim_on_another_engines_run(
+        quick_system, tmp_path, capsys):
+    """`seamujoco cosim-check SYSTEM RESULTS` on OSP cosim's file-observer CSVs of the quick
+    system: completed, the same levels and fingerprints as `seamujoco cosim`'s summary; in
+    ecos's layout (one file, `model::port [STR]` columns) a consumer that reported another
+    fingerprint fails the check naming it, exit 1; results without the string outputs are
+    refused in one line, exit 2."""
+    summary = run_structure(quick_system, tmp_path / "run", duration=0.05)
+    assert summary["status"] == "completed"
+    results = _file_observer_results(quick_system, tmp_path / "fo", steps=5)
+    _assert_same_verdict(quick_system, summary, results)
+    assert main(["cosim-check", str(quick_system), str(results)]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("completed: every model used the shared environment")
+    assert "co-simulation level 3 (WAVES): vessel level 3, lift level 3" in out
+
+    shared = summary["port_fingerprint"]
+    ecos = tmp_path / "ecos.csv"
+    ecos.write_text("iterations, time, environment::fingerprint[STR], "
+                    "vessel::environment_fingerprint_used[STR], "
+                    "lift::environment_fingerprint_used[STR]\n"
+                    f"1, 0.01, {shared}, {shared}, {shared}\n"
+                    f"2, 0.02, {shared}, {shared}, changed during the run\n")
+    assert main(["cosim-check", str(quick_system), str(ecos)]) == 1
+    err = capsys.readouterr().err
+    assert "a model used another environment than the shared one" in err and "lift" in err
+
+    bare = tmp_path / "reals.csv"
+    bare.write_text("time, lift::wire_tension\n0.01, 50000\n")
+    assert main(["cosim-check", str(quick_system), str(bare)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "environment.fingerprint" in err
 
 
 @pytest.mark.parametrize("case", ["missing fmu", "unknown port", "step", "fmi 3"])
