@@ -136,6 +136,108 @@ typedef struct {
     void* environment;
 } fmi2CallbackFunctions;
 
+/* Real ports read and written here, without Python: a seamujoco slave whose reals are one
+   buffer indexed by value reference (seamujoco.cosim.slaves._PortSlave) hands this library
+   the buffer once its model has started, with flags it keeps: [0] gets here, [1] sets
+   here, [2] set here since the slave last looked, [3] whether such a set leaves the gets to
+   the slave (the environment answers a moved query point in Python). pythonfmu's per-call
+   Python lists cost more than a consumer's step in a co-simulation's exchange. A slot is
+   taken at fmi2Instantiate (the slave claims it from its __init__, which runs inside it,
+   on the same thread) and given back at fmi2FreeInstance. */
+typedef struct {
+    fmi2Component component; /* NULL: free; FAST_CLAIMED while its instance is made */
+    double* reals;
+    const unsigned char* is_real;
+    size_t count;
+    double* flags; /* NULL until the slave hands its ports over */
+} fast_ports;
+#define FAST_SLOTS 256
+#define FAST_CLAIMED ((fmi2Component)1)
+static fast_ports fast[FAST_SLOTS];
+static __thread int instantiating = -1;
+
+int seamujoco_fast_slot(void)
+{
+    return instantiating;
+}
+
+int seamujoco_fast_ports(int slot, double* reals, const unsigned char* is_real, size_t count,
+                         double* flags)
+{
+    if (slot < 0 || slot >= FAST_SLOTS || fast[slot].component == NULL) {
+        return 0;
+    }
+    fast[slot].reals = reals;
+    fast[slot].is_real = is_real;
+    fast[slot].count = count;
+    __atomic_store_n(&fast[slot].flags, flags, __ATOMIC_RELEASE);
+    return 1;
+}
+
+static fast_ports* fast_of(fmi2Component c)
+{
+    for (int i = 0; i < FAST_SLOTS; i++) {
+        if (__atomic_load_n(&fast[i].component, __ATOMIC_ACQUIRE) == c) {
+            return __atomic_load_n(&fast[i].flags, __ATOMIC_ACQUIRE) ? &fast[i] : NULL;
+        }
+    }
+    return NULL;
+}
+
+static int fast_refs(const fast_ports* p, const fmi2ValueReference vr[], size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (vr[i] >= p->count || !p->is_real[vr[i]]) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                       fmi2Real value[])
+{
+    fast_ports* p = c != NULL ? fast_of(c) : NULL;
+    if (p != NULL && p->flags[0] != 0.0 && !(p->flags[3] != 0.0 && p->flags[2] != 0.0)
+        && fast_refs(p, vr, n)) {
+        for (size_t i = 0; i < n; i++) {
+            value[i] = p->reals[vr[i]];
+        }
+        return 0;
+    }
+    static fmi2Status (*target)(fmi2Component, const fmi2ValueReference*, size_t,
+                                fmi2Real*) = NULL;
+    if (target == NULL) {
+        *(void**)(&target) = symbol("fmi2GetReal");
+        if (target == NULL) {
+            return 4;
+        }
+    }
+    return target(c, vr, n, value);
+}
+
+fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                       const fmi2Real value[])
+{
+    fast_ports* p = c != NULL ? fast_of(c) : NULL;
+    if (p != NULL && p->flags[1] != 0.0 && fast_refs(p, vr, n)) {
+        for (size_t i = 0; i < n; i++) {
+            p->reals[vr[i]] = value[i];
+        }
+        p->flags[2] = 1.0;
+        return 0;
+    }
+    static fmi2Status (*target)(fmi2Component, const fmi2ValueReference*, size_t,
+                                const fmi2Real*) = NULL;
+    if (target == NULL) {
+        *(void**)(&target) = symbol("fmi2SetReal");
+        if (target == NULL) {
+            return 4;
+        }
+    }
+    return target(c, vr, n, value);
+}
+
 /* the guid the host read from modelDescription.xml must be this FMU's: a binary of another
    build (or another model) is refused, as FMI 2 lets an FMU check */
 fmi2Component fmi2Instantiate(fmi2String name, int type, fmi2String guid, fmi2String resources,
@@ -163,7 +265,24 @@ fmi2Component fmi2Instantiate(fmi2String name, int type, fmi2String guid, fmi2St
             return NULL;
         }
     }
-    return target(name, type, guid, resources, callbacks, visible, logging);
+    int slot = -1;
+    for (int i = 0; i < FAST_SLOTS && slot < 0; i++) {
+        fmi2Component none = NULL;
+        if (__atomic_compare_exchange_n(&fast[i].component, &none, FAST_CLAIMED, 0,
+                                        __ATOMIC_ACQ_REL, __ATOMIC_ACQUIRE)) {
+            slot = i;
+        }
+    }
+    instantiating = slot;
+    fmi2Component c = target(name, type, guid, resources, callbacks, visible, logging);
+    instantiating = -1;
+    if (slot >= 0) {
+        if (c == NULL) {
+            fast[slot].flags = NULL;
+        }
+        __atomic_store_n(&fast[slot].component, c, __ATOMIC_RELEASE); /* NULL: free again */
+    }
+    return c;
 }
 FORWARD(fmi2Status, fmi2SetupExperiment,
         (fmi2Component c, fmi2Boolean has_tolerance, fmi2Real tolerance, fmi2Real start,
@@ -173,9 +292,6 @@ FORWARD(fmi2Status, fmi2EnterInitializationMode, (fmi2Component c), (c), 4)
 FORWARD(fmi2Status, fmi2ExitInitializationMode, (fmi2Component c), (c), 4)
 FORWARD(fmi2Status, fmi2Terminate, (fmi2Component c), (c), 4)
 FORWARD(fmi2Status, fmi2Reset, (fmi2Component c), (c), 4)
-FORWARD(fmi2Status, fmi2GetReal,
-        (fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real value[]),
-        (c, vr, n, value), 4)
 FORWARD(fmi2Status, fmi2GetInteger,
         (fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer value[]),
         (c, vr, n, value), 4)
@@ -184,9 +300,6 @@ FORWARD(fmi2Status, fmi2GetBoolean,
         (c, vr, n, value), 4)
 FORWARD(fmi2Status, fmi2GetString,
         (fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String value[]),
-        (c, vr, n, value), 4)
-FORWARD(fmi2Status, fmi2SetReal,
-        (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real value[]),
         (c, vr, n, value), 4)
 FORWARD(fmi2Status, fmi2SetInteger,
         (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer value[]),
@@ -251,6 +364,12 @@ FORWARD(fmi2Status, fmi2GetStringStatus, (fmi2Component c, int kind, fmi2String*
 void fmi2FreeInstance(fmi2Component c)
 {
     static void (*target)(fmi2Component) = NULL;
+    for (int i = 0; c != NULL && i < FAST_SLOTS; i++) {
+        if (__atomic_load_n(&fast[i].component, __ATOMIC_ACQUIRE) == c) {
+            __atomic_store_n(&fast[i].flags, NULL, __ATOMIC_RELEASE);
+            __atomic_store_n(&fast[i].component, NULL, __ATOMIC_RELEASE);
+        }
+    }
     if (target == NULL) {
         *(void**)(&target) = symbol("fmi2FreeInstance");
         if (target == NULL) {

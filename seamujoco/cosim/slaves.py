@@ -77,6 +77,26 @@ def _freeze_garbage_collection() -> None:
     gc.freeze()
 
 
+def _fast_ports_slot(slave) -> tuple | None:
+    """(the FMU's binary, this instance's slot in it) where the slave is being made by
+    seamujoco's FMI 2 binary (its fmi2Instantiate is running, on this thread), else None
+    (pythonfmu's binary alone, a slave made in Python)."""
+    import ctypes
+
+    binary = (Path(slave.resources).parent / "binaries" / "linux64"
+              / f"{type(slave).__name__}.so")
+    if not binary.is_file():
+        return None
+    try:
+        library = ctypes.CDLL(str(binary))  # the host's copy, already loaded
+        claim = library.seamujoco_fast_slot
+    except (OSError, AttributeError):
+        return None
+    claim.restype = ctypes.c_int
+    slot = claim()
+    return (library, slot) if slot >= 0 else None
+
+
 def hold(namespace: dict) -> None:
     """Keep a reference to an FMU loader's module dict for each time pythonfmu's runtime
     executes the loader (see seamujoco.cosim.build._loader): its findClass releases one
@@ -100,6 +120,30 @@ class _PortSlave(Fmi2Slave):
         self.vr: dict[str, int] = {}
         self._refs: dict[tuple[str, ...], np.ndarray] = {}
         self.config = json.loads((Path(self.resources) / "cosim.json").read_text())
+        self._fast = _fast_ports_slot(self)
+        # [0] gets and [1] sets in the binary, [2] a set since the slave last looked, [3]
+        # such a set leaves the next get to the slave (fmi2_shim.c); all 0 until handed over
+        self.fast_flags = np.zeros(4)
+
+    def hand_over_ports(self, sets_leave_gets: bool = False) -> None:
+        """From now on the FMU's binary reads and writes the real ports itself, without a
+        Python call (fmi2_shim.c's fast ports; nothing where the slave runs without it):
+        the buffer stays this one from here on. sets_leave_gets: a set makes the next get
+        this slave's (fast_flags[2] says a set happened since it last looked)."""
+        if self._fast is None:
+            return
+        import ctypes
+
+        library, slot = self._fast
+        self._is_real = np.zeros(self._real.size, dtype=np.uint8)
+        self._is_real[list(self.units)] = 1
+        self.fast_flags[:] = (1.0, 1.0, 0.0, 1.0 if sets_leave_gets else 0.0)
+        handed = library.seamujoco_fast_ports(
+            ctypes.c_int(slot), ctypes.c_void_p(self._real.ctypes.data),
+            ctypes.c_void_p(self._is_real.ctypes.data), ctypes.c_size_t(self._real.size),
+            ctypes.c_void_p(self.fast_flags.ctypes.data))
+        if not handed:
+            self._fast = None
 
     # ---- registration --------------------------------------------------------------------
     def _real_port(self, name, causality, unit, description, start=0.0,
@@ -310,6 +354,7 @@ class _EnvironmentConsumer(_PortSlave):
             self._prepare()
             _freeze_garbage_collection()
             self.started = True
+            self.hand_over_ports()  # the gets no longer prepare the start
         self.check_received()
         self._advance(step_size)
         self.time = current_time + step_size
@@ -372,10 +417,11 @@ class EnvironmentSlave(ports.EnvironmentClock, _PortSlave):
         self._strings[self.vr["environment_fingerprint"]] = self.env.fingerprint()
         self.time = 0.0
         self._evaluate(0.0)
+        self.hand_over_ports(sets_leave_gets=True)
 
     def _evaluate(self, t: float) -> None:
         self._real[self._outputs] = ports.point_flow(self.env, self._real[self._inputs], t)
-        self._moved = False
+        self.fast_flags[2] = 0.0  # the outputs are those of the points' positions now
 
     @reported
     def do_step(self, current_time, step_size):
@@ -386,10 +432,10 @@ class EnvironmentSlave(ports.EnvironmentClock, _PortSlave):
         depend on its position directly, as the model description declares): computed
         when next read, so that a master's usual set, step, get costs no extra evaluation."""
         super().set_real(vrs, values)
-        self._moved = True
+        self.fast_flags[2] = 1.0
 
     def get_real(self, vrs):
-        if self._moved:
+        if self.fast_flags[2] != 0.0:  # a point moved, here or in the binary
             self._evaluate(self.time)
         return super().get_real(vrs)
 
