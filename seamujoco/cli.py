@@ -767,10 +767,14 @@ def main(argv: list[str] | None = None) -> int:
             previous = {sig: signal.signal(sig, handler)
                         for sig in (signal.SIGINT, signal.SIGTERM)}
         args = build_parser().parse_args(argv)
-        if args.command in ("run", "study"):
+        if args.command in ("run", "study", "cosim"):
             # a step's linear algebra is far too small for threads: OpenBLAS's would only
             # spin beside it (2-3 % of a run's CPU time), and a study's workers are the
-            # parallelism; set before numpy is first imported, inherited by the workers
+            # parallelism; set before numpy is first imported, inherited by the workers.
+            # In a co-simulation OSP cosim's threads step the FMUs; with OpenBLAS's threads
+            # started too, glibc found a thread-local block of an exited worker corrupted
+            # when OpenBLAS joined its threads at the process's exit (abort, one run in
+            # three of a small system; cause not found, results written before it)
             os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
         code = args.func(args)
         if handler.received:  # came while a module was imported, and was held till now

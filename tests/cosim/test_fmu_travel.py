@@ -2,7 +2,6 @@
 machine that built it, a documentation of what the host needs; a communication step the
 model cannot take exactly refused in one line; the OSP model description of 1.0.1."""
 
-import os
 import sys
 import zipfile
 from pathlib import Path
@@ -483,10 +482,6 @@ def test_the_system_as_ssp_validates_and_runs_in_osp_cosim(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(not os.environ.get("SEAMUJOCO_WHEEL_TEST"),
-                    reason="opt-in (SEAMUJOCO_WHEEL_TEST=1): in one of two CI runs the fresh "
-                    "venv's process aborted at its exit, after a completed run, on glibc's "
-                    "'corrupted double-linked list'; open in issue 32")
 def test_the_fmus_run_elsewhere_with_seamujoco_from_a_wheel(tmp_path):
     """The FMUs of the quick system copied to another folder and co-simulated (OSP cosim,
     `seamujoco cosim`) by a fresh venv holding seamujoco installed from a wheel built from
