@@ -37,13 +37,15 @@ demo: install
 	mkdir -p $(OUT)
 	$(BIN)/seamujoco run scenarios/quick.toml --out $(OUT)/quick --force
 
-# the cosim extra is installed here: its tests fail, not skip, if it is missing
+# the cosim extra is installed here: its tests fail, not skip, if it is missing; OpenBLAS
+# single-threaded as the seamujoco command has it (seamujoco.cli.main: the FMUs' engines
+# step them in threads of their own)
 test: install
-	SEAMUJOCO_REQUIRE_COSIM=1 $(BIN)/python -m pytest -q -n 2 -m "not slow" $(PYTEST_ARGS)
+	OPENBLAS_NUM_THREADS=1 SEAMUJOCO_REQUIRE_COSIM=1 $(BIN)/python -m pytest -q -n 2 -m "not slow" $(PYTEST_ARGS)
 
 # the heavy physics checks marked slow (CI runs them after make test: .ci/run)
 test-slow: install
-	SEAMUJOCO_REQUIRE_COSIM=1 $(BIN)/python -m pytest -q -n 2 -m slow $(PYTEST_ARGS)
+	OPENBLAS_NUM_THREADS=1 SEAMUJOCO_REQUIRE_COSIM=1 $(BIN)/python -m pytest -q -n 2 -m slow $(PYTEST_ARGS)
 
 clean:
 	rm -rf $(VENV) $(OUT) .pytest_cache .ruff_cache

@@ -6,6 +6,11 @@ co-simulation needed 1006 CPU-s for 1200 s.)
     python bench/bench_cosim.py [SCENARIO] [--duration S]
 """
 
+import os
+
+# as seamujoco run and seamujoco cosim have it (seamujoco.cli.main), before numpy loads
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import argparse
 import json
 import subprocess
