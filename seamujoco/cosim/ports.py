@@ -115,42 +115,11 @@ def point_flow(env, points, t: float) -> np.ndarray:
     (P, 7) rows of current (3), wind (3), m/s, and the surface elevation above the point, m
     (the order of POINT_OUTPUTS)."""
     points = np.asarray(points, float).reshape(-1, 3)
-    return PointFlow(env, len(points))(points, t)
-
-
-class PointFlow:
-    """point_flow at P query points asked again at each step: what depends on a point's
-    height alone, its current (the current's profile is one of depth: CurrentField) and the
-    wind's height terms (WindField.height_terms), kept per point until its height changes
-    (the hull's points keep theirs); the elevation and the gusts' time series at each call.
-    The same numbers as point_flow, without its general queries at every step (they were a
-    tenth of a co-simulation's CPU time). A current that varied along x or y would have to
-    be keyed on the whole position."""
-
-    def __init__(self, env, count: int) -> None:
-        self.env = env
-        self._z = np.full(count, np.nan)  # never equal: every point computed at first
-        self._current = np.zeros((count, 3))
-        self._mean = np.zeros(count)
-        gusts = env.wind.gust_frequency.size
-        self._amplitudes = np.zeros((count, gusts)) if gusts else None
-
-    def __call__(self, points: np.ndarray, t: float) -> np.ndarray:
-        z = points[:, 2]
-        changed = np.flatnonzero(z != self._z)
-        if changed.size:
-            at = points[changed]
-            self._current[changed] = self.env.current_velocity(at)
-            mean, amplitudes = self.env.wind.height_terms(at[:, 2])
-            self._mean[changed] = mean
-            if amplitudes is not None:
-                self._amplitudes[changed] = amplitudes
-            self._z[changed] = at[:, 2]
-        out = np.empty((len(points), 7))
-        out[:, 0:3] = self._current
-        out[:, 3:6] = self.env.wind.velocity_of((self._mean, self._amplitudes), z, t)
-        out[:, 6] = np.ravel(self.env.elevation(points[:, 0], points[:, 1], t))
-        return out
+    out = np.empty((len(points), 7))
+    out[:, 0:3] = env.current_velocity(points)
+    out[:, 3:6] = env.wind_velocity(points, t)
+    out[:, 6] = np.ravel(env.elevation(points[:, 0], points[:, 1], t))
+    return out
 
 
 class EnvironmentClock:

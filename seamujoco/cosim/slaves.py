@@ -416,12 +416,11 @@ class EnvironmentSlave(ports.EnvironmentClock, _PortSlave):
                           "fingerprint of the whole realisation (as seamujoco run records)")
         self._strings[self.vr["environment_fingerprint"]] = self.env.fingerprint()
         self.time = 0.0
-        self._flow = ports.PointFlow(self.env, self.points)
         self._evaluate(0.0)
         self.hand_over_ports(sets_leave_gets=True)
 
     def _evaluate(self, t: float) -> None:
-        self._real[self._outputs] = self._flow(self._real[self._inputs], t)
+        self._real[self._outputs] = ports.point_flow(self.env, self._real[self._inputs], t)
         self.fast_flags[2] = 0.0  # the outputs are those of the points' positions now
 
     @reported

@@ -182,34 +182,15 @@ class WindField:
         series = np.cos(2.0 * math.pi * self.gust_frequency * t + self.gust_phase)
         return np.where(zz > 0.0, amp @ series, 0.0)
 
-    def height_terms(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
-        """What the wind at heights z (N,) m takes from the height alone: the mean speed
-        (N,) m/s and the gust amplitudes (N, M) m/s, amp_j = sqrt(2 S(f_j; z) df_j) (None
-        without gusts), so that a caller querying fixed points can keep them."""
-        zz = np.asarray(z, dtype=float)
-        if self.gust_frequency.size == 0:
-            return self.mean_speed(zz), None
-        s = self.gust_spectral_density(self.gust_frequency, zz[..., None])
-        return self.mean_speed(zz), np.sqrt(2.0 * s * self.gust_bandwidth)
-
-    def velocity_of(self, terms, z: np.ndarray, t: float) -> np.ndarray:
-        """Wind velocity (N, 3) m/s at heights z (N,) m and time t s from their height_terms:
-        u = mean + sum_j amp_j cos(2 pi f_j t + phi_j) along the direction, 0 in the water."""
-        mean, amp = terms
-        zz = np.asarray(z, dtype=float)
-        speed = mean
-        if amp is not None:
-            series = np.cos(2.0 * math.pi * self.gust_frequency * t + self.gust_phase)
-            speed = mean + np.where(zz > 0.0, amp @ series, 0.0)
-        out = np.zeros((*zz.shape, 3))
+    def velocity(self, points: np.ndarray, t: float) -> np.ndarray:
+        """Wind velocity (N, 3) in m/s at points (N, 3) in m and time t in s."""
+        pts = np.asarray(points, dtype=float)
+        z = pts[..., 2]
+        speed = self.mean_speed(z) + self.gust(z, t)
+        out = np.zeros(pts.shape)
         out[..., 0] = speed * math.cos(self.direction)
         out[..., 1] = speed * math.sin(self.direction)
         return out
-
-    def velocity(self, points: np.ndarray, t: float) -> np.ndarray:
-        """Wind velocity (N, 3) in m/s at points (N, 3) in m and time t in s."""
-        z = np.asarray(points, dtype=float)[..., 2]
-        return self.velocity_of(self.height_terms(z), z, t)
 
     def to_dict(self) -> dict:
         return {

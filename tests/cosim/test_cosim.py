@@ -468,21 +468,3 @@ def test_the_lift_fmus_outputs_are_the_runs_channels_of_the_same_state():
     assert out["wire_length"] == lift.lift.length
     assert split.OUTPUTS == tuple(name for name, _u, _t in slaves._LIFT_OUTPUTS)
 
-
-def test_the_environment_fmus_kept_height_terms_give_the_environments_numbers():
-    """PointFlow keeps a point's current and wind height terms while its height stays (the
-    hull's points) and takes them again where it changes (the payload's): at every step its
-    rows equal Environment's current, wind (NPD profile and gusts) and elevation to the
-    bit, for a point in the air, one in the water and one crossing the surface."""
-    env = Environment.realise(load_scenario(QUICK))
-    assert env.wind.gust_frequency.size > 0
-    flow = ports.PointFlow(env, 3)
-    for k in range(25):
-        t = 0.37 * k
-        points = np.array([(3.0 + 0.1 * k, -2.0, 12.0), (1.0, 0.2 * k, -4.0),
-                           (0.0, 0.0, 2.0 - 0.2 * k)])
-        rows = flow(points, t)
-        np.testing.assert_array_equal(rows[:, 0:3], env.current_velocity(points))
-        np.testing.assert_array_equal(rows[:, 3:6], env.wind_velocity(points, t))
-        np.testing.assert_array_equal(rows[:, 6], np.ravel(env.elevation(points[:, 0],
-                                                                         points[:, 1], t)))
