@@ -1,7 +1,8 @@
-"""CPU seconds of the paper's 120 s wave-zone case co-simulated in OSP cosim (environment,
-vessel with DP, lift as FMUs, 0.01 s communication step) against the monolithic
-``seamujoco run`` of the same scenario, in the same script on the same machine. (The paper's
-co-simulation needed 1006 CPU-s for 1200 s.)
+"""CPU seconds of a scenario co-simulated in OSP cosim (environment, vessel with DP, lift as
+FMUs, 0.01 s communication step; default the paper's 120 s wave-zone case) against the
+monolithic ``seamujoco run`` of the same scenario, in the same script on the same machine.
+Issue 32's goal is for the 1200 s lowering (scenarios/paper_lowering_hs1_tp7.toml): <= 60 CPU
+s (5 x the monolithic run), bar <= 120. (The paper's co-simulation needed 1006 CPU-s for it.)
 
     python bench/bench_cosim.py [SCENARIO] [--duration S]
 """

@@ -540,10 +540,15 @@ def _cmd_cosim(args: argparse.Namespace) -> int:
 
     s = run_structure(Path(args.system), Path(args.out), step=args.step, duration=args.duration,
                       force=args.force)
-    models = ", ".join(f"{n} level {m['level']}" for n, m in s["models"].items()
-                       if m["level"] is not None)
     print(f"{s['status']}: {s['simulated_s']:.1f} s co-simulated at {s['communication_step_s']} s "
           f"steps in {s['cpu_s']:.1f} CPU s -> {args.out}")
+    return _levels_and_verdict(s)
+
+
+def _levels_and_verdict(s: dict) -> int:
+    """A co-simulation's levels and failure (seamujoco cosim, cosim-check); its exit code."""
+    models = ", ".join(f"{n} level {m['level']}" for n, m in s["models"].items()
+                       if m["level"] is not None)
     print(f"  co-simulation level {s['cosimulation_level']['level']} "
           f"({s['cosimulation_level']['level_name']}): {models}")
     if s["failure"]:
@@ -555,16 +560,10 @@ def _cmd_cosim_check(args: argparse.Namespace) -> int:
     from seamujoco.cosim.check import check_results
 
     s = check_results(Path(args.system), Path(args.results))
-    models = ", ".join(f"{n} level {m['level']}" for n, m in s["models"].items()
-                       if m["level"] is not None)
     agree = "every model used" if s["status"] == "completed" else "not every model used"
     print(f"{s['status']}: {agree} the shared environment {s['environment']} "
           f"(port fingerprint {str(s['port_fingerprint'])[:16]}...) in {args.results}")
-    print(f"  co-simulation level {s['cosimulation_level']['level']} "
-          f"({s['cosimulation_level']['level_name']}): {models}")
-    if s["failure"]:
-        print(f"  {_failure_line(s['status'], s['failure'])}", file=sys.stderr)
-    return 0 if s["status"] == "completed" else 1
+    return _levels_and_verdict(s)
 
 
 def _workers(text: str) -> int:

@@ -291,7 +291,29 @@ FORWARD(fmi2Status, fmi2SetupExperiment,
 FORWARD(fmi2Status, fmi2EnterInitializationMode, (fmi2Component c), (c), 4)
 FORWARD(fmi2Status, fmi2ExitInitializationMode, (fmi2Component c), (c), 4)
 FORWARD(fmi2Status, fmi2Terminate, (fmi2Component c), (c), 4)
-FORWARD(fmi2Status, fmi2Reset, (fmi2Component c), (c), 4)
+/* pythonfmu's reset makes the slave's Python object anew: the old one's ports are no longer
+   read here, and the new one claims the same slot from its __init__ */
+fmi2Status fmi2Reset(fmi2Component c)
+{
+    static fmi2Status (*target)(fmi2Component) = NULL;
+    if (target == NULL) {
+        *(void**)(&target) = symbol("fmi2Reset");
+        if (target == NULL) {
+            return 4;
+        }
+    }
+    int slot = -1;
+    for (int i = 0; c != NULL && i < FAST_SLOTS; i++) {
+        if (__atomic_load_n(&fast[i].component, __ATOMIC_ACQUIRE) == c) {
+            __atomic_store_n(&fast[i].flags, NULL, __ATOMIC_RELEASE);
+            slot = i;
+        }
+    }
+    instantiating = slot;
+    fmi2Status status = target(c);
+    instantiating = -1;
+    return status;
+}
 FORWARD(fmi2Status, fmi2GetInteger,
         (fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer value[]),
         (c, vr, n, value), 4)

@@ -46,18 +46,10 @@ def wavezone_system(tmp_path_factory):
 
 def _libcosim(folder: Path) -> np.ndarray:
     from libcosimpy.CosimExecution import CosimExecution
-    from libcosimpy.CosimObserver import CosimObserver
+    from test_fmu_travel import _wire_tensions
 
-    execution = CosimExecution.from_osp_config_file(str(folder / "OspSystemStructure.xml"))
-    observer = CosimObserver.create_last_value()
-    execution.add_observer(observer)
-    lift = execution.slave_index_from_instance_name("lift")
-    ref = {v.name.decode(): v.reference for v in execution.slave_variables(lift)}
-    out = []
-    for _ in range(STEPS):
-        assert execution.step()
-        out.append(observer.last_real_values(lift, [ref["wire_tension"]])[0])
-    return np.array(out)
+    return _wire_tensions(CosimExecution.from_osp_config_file(
+        str(folder / "OspSystemStructure.xml")), STEPS)
 
 
 def _ecos(folder: Path, tmp_path: Path) -> np.ndarray:

@@ -224,6 +224,47 @@ def test_the_environment_answers_a_moved_point_before_the_next_step(system_folde
                                       abs=1e-12)
 
 
+def test_the_fmus_binary_answers_real_ports_itself_and_after_a_reset(system_folder, tmp_path):
+    """The environment FMU in fmpy: its binary answers fmi2GetReal and fmi2SetReal from the
+    slave's own buffer (fmi2_shim.c's fast ports), a moved query point still answered at
+    once; after fmi2Reset (pythonfmu makes the Python slave anew, the old buffer freed) the
+    new slave's ports are the ones read: point 1's elevation and current equal
+    Environment's to 1e-12 before and after."""
+    import numpy as np
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    from seamujoco import Environment
+
+    fmu = str(system_folder / "environment.fmu")
+    description = read_model_description(fmu)
+    vr = {v.name: v.valueReference for v in description.modelVariables}
+    unpacked = extract(fmu, unzipdir=str(tmp_path / "environment"))
+    env = Environment.from_json((Path(unpacked) / "resources" / "environment.json").read_text())
+    slave = FMU2Slave(guid=description.guid, unzipDirectory=unpacked,
+                      modelIdentifier=description.coSimulation.modelIdentifier,
+                      instanceName="environment")
+    slave.instantiate()
+    position = [vr[f"point_1.{a}"] for a in "xyz"]
+    answers = [vr["point_1.elevation"], vr["point_1.current_x"]]
+    for point in ((7.0, -3.0, -2.0), (-11.0, 4.0, -6.0)):
+        slave.setupExperiment(startTime=0.0)
+        slave.enterInitializationMode()
+        slave.exitInitializationMode()
+        for k, x in enumerate((point[0], point[0] + 1.5)):
+            slave.setReal(position, [x, point[1], point[2]])
+            t = 0.01 * k
+            elevation, current_x = slave.getReal(answers)  # moved: answered at t at once
+            assert elevation == pytest.approx(float(env.elevation(
+                np.array([x]), np.array([point[1]]), t)[0]), abs=1e-12)
+            assert current_x == pytest.approx(float(env.current_velocity(
+                np.array([[x, point[1], point[2]]]))[0, 0]), abs=1e-12)
+            slave.doStep(currentCommunicationPoint=t, communicationStepSize=0.01)
+        slave.reset()
+    slave.terminate()
+    slave.freeInstance()
+
+
 def _wire_tensions(execution, steps: int):
     """The lift's wire tension after each of ``steps`` steps of a libcosim execution."""
     import numpy as np
