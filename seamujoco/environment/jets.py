@@ -104,6 +104,43 @@ def jet_velocity(points, origin, axis, thrust: float, diameter: float, rho: floa
     return speed[:, None] * a
 
 
+def jets_velocity(points, origins, axes, thrusts, diameters, rho: float,
+                  spreading: float = SPREADING) -> np.ndarray:
+    """The velocity (N, 3) m/s the jets of J thrusters add at points (N, 3) m: the sum of each
+    jet's field (``jet_velocity``), as the paper proposes for wave particle velocities.
+    origins, axes (J, 3); thrusts (J,) N; diameters (J,) m. A jet adds nothing upstream of its
+    own disc, and nothing at zero thrust."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 3)
+    total = np.zeros(pts.shape)
+    for origin, axis, thrust, diameter in zip(np.reshape(origins, (-1, 3)),
+                                              np.reshape(axes, (-1, 3)),
+                                              np.ravel(thrusts), np.ravel(diameters),
+                                              strict=True):
+        if thrust > 0.0:
+            total += jet_velocity(pts, origin, axis, float(thrust), float(diameter), rho,
+                                  spreading)
+    return total
+
+
+def delivered_thrust(commanded: float, diameter: float, rho: float, inflow: float,
+                     submerged: float) -> tuple[float, float, float]:
+    """(delivered N, inflow factor, submergence factor) of a thruster commanded ``commanded``
+    N (its open-water bollard thrust) that meets the axial inflow ``inflow`` m/s at its
+    disc (along its jet; another's jet, or the current) with the fraction ``submerged`` of its
+    disc in the water: at the power the command takes at bollard, momentum theory gives the
+    thrust in that inflow (thrust_at_power; an inflow against the jet is taken as none, the
+    disc then working as at bollard), and the disc's dry part gives nothing (the geometric
+    lower bound on the ventilation loss). delivered = commanded x inflow factor x
+    submergence factor."""
+    if commanded <= 0.0:
+        return 0.0, 1.0, float(submerged)
+    area = 0.25 * math.pi * diameter * diameter
+    vi = float(induced_velocity(commanded, area, rho))
+    thrust, _ = thrust_at_power(commanded * vi, area, rho, max(float(inflow), 0.0))
+    inflow_factor = thrust / commanded
+    return commanded * inflow_factor * float(submerged), inflow_factor, float(submerged)
+
+
 def submerged_disc_fraction(depth: float, radius: float) -> float:
     """The fraction (0..1) of a disc's area below the surface, the disc vertical, its centre
     ``depth`` m below the local surface (negative: above it), radius R m: the circular

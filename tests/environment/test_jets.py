@@ -116,3 +116,36 @@ def test_two_thrusters_in_line_beside_the_abs_tandem_curve():
     gap = np.array(kept) - abs_kept
     assert np.all(gap > 0.0) and np.all(np.diff(gap) < 0.0)
     assert gap[0] < 0.3 and gap[-1] < 0.1
+
+
+def test_jets_superpose_and_a_second_thruster_in_the_first_ones_jet_loses_thrust():
+    """Two jets' fields add (the sum at a point equals each jet's alone, summed); a jet adds
+    nothing upstream of its disc or at zero thrust. A thruster at 5 D in another's jet keeps,
+    at the power of its command, the thrust momentum theory gives in the averaged inflow
+    (the tandem test's number), its disc's dry part delivering nothing: half out of the
+    water, half of that."""
+    area = math.pi * DIAMETER**2 / 4
+    origins = np.array([(0.0, 0.0, -5.0), (10.0, 3.0, -5.0)])
+    axes = np.array([(1.0, 0.0, 0.0), (0.0, -1.0, 0.0)])
+    points = np.array([(20.0, 0.5, -5.0), (10.5, -15.0, -4.0), (-3.0, 0.0, -5.0)])
+    both = jets.jets_velocity(points, origins, axes, [THRUST, 2.0 * THRUST],
+                              [DIAMETER, DIAMETER], RHO)
+    alone = [jets.jet_velocity(points, o, a, t, DIAMETER, RHO)
+             for o, a, t in zip(origins, axes, (THRUST, 2.0 * THRUST), strict=True)]
+    np.testing.assert_allclose(both, alone[0] + alone[1], rtol=0, atol=1e-15)
+    assert np.all(alone[0][2] == 0.0) and np.linalg.norm(alone[0][0]) > 0.0
+    assert np.all(jets.jets_velocity(points, origins, axes, [0.0, 0.0], [DIAMETER] * 2,
+                                     RHO) == 0.0)
+    r = np.linspace(0.0, DIAMETER / 2, 4001)
+    u = _axial(5.0 * DIAMETER, r)
+    inflow = np.trapezoid(u * 2.0 * math.pi * r, r) / area
+    delivered, inflow_factor, wet = jets.delivered_thrust(THRUST, DIAMETER, RHO, inflow, 1.0)
+    vi = float(jets.induced_velocity(THRUST, area, RHO))
+    expected, _ = jets.thrust_at_power(THRUST * vi, area, RHO, inflow)
+    assert delivered == pytest.approx(expected, rel=1e-12) and wet == 1.0
+    assert inflow_factor == pytest.approx(expected / THRUST, rel=1e-12) and inflow_factor < 1.0
+    half, _, wet = jets.delivered_thrust(THRUST, DIAMETER, RHO, inflow,
+                                         jets.submerged_disc_fraction(0.0, DIAMETER / 2))
+    assert wet == pytest.approx(0.5) and half == pytest.approx(0.5 * expected, rel=1e-12)
+    assert jets.delivered_thrust(THRUST, DIAMETER, RHO, 0.0, 1.0)[0] == pytest.approx(
+        THRUST, rel=1e-12)  # no inflow: the command
