@@ -143,6 +143,11 @@ A Python host (fmpy, libcosimpy, ecospy) uses its own interpreter: install seamu
 the environment it runs in. A host that embeds Python uses the interpreter it embeds: set
 PYTHONPATH to the site-packages where seamujoco is installed. The FMU holds no path of
 the machine that built it; without seamujoco it fails at instantiation and says so.</li>
+<li>Set <code>OPENBLAS_NUM_THREADS=1</code> in the host's environment before numpy is
+loaded (seamujoco's own <code>cosim</code> command does): engines step their FMUs in
+threads of their own, and with OpenBLAS's threads started as well, processes have aborted
+at their exit in glibc ("corrupted double-linked list") after completing their run. A
+Python host frees its simulation before it exits (ecospy: <code>free()</code>).</li>
 </ul>
 </body></html>
 """

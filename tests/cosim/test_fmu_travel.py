@@ -44,6 +44,7 @@ def test_an_fmu_holds_no_path_of_the_machine_that_built_it(system_folder, name):
     import seamujoco
 
     assert f"seamujoco=={seamujoco.__version__}" in page and "PYTHONPATH" in page
+    assert "OPENBLAS_NUM_THREADS=1" in page
 
 
 def test_the_vessel_fmu_carries_its_database_and_reads_it_there(system_folder, tmp_path,
