@@ -561,8 +561,8 @@ def _cmd_cosim_check(args: argparse.Namespace) -> int:
 
     s = check_results(Path(args.system), Path(args.results))
     agree = "every model used" if s["status"] == "completed" else "not every model used"
-    print(f"{s['status']}: {agree} the shared environment {s['environment']} "
-          f"(port fingerprint {str(s['port_fingerprint'])[:16]}...) in {args.results}")
+    print(f"{s['status']}: {agree} the shared environment (simulator {s['environment']}, "
+          f"port fingerprint {str(s['port_fingerprint'])[:16]}...) in {args.results}")
     return _levels_and_verdict(s)
 
 
