@@ -12,6 +12,19 @@ from seamujoco.plant.from_scenario import build_plant, vessel_for
 from seamujoco.runs.outputs import payload_contact_force
 
 
+def _calm_lift(tmp_path, name: str, changes: str):
+    """The quick lift's plant in calm water, no current or wind, with the scenario lines
+    ``changes`` (its crane and cable) on top."""
+    root = Path(__file__).resolve().parents[2]
+    case = tmp_path / f"{name}.toml"
+    case.write_text(f'include = "{root / "scenarios" / "quick.toml"}"\n'
+                    '[sea]\nspectrum = "none"\n[current]\nspeed_m_s = 0.0\n'
+                    '[wind]\nspeed_m_s = 0.0\n' + changes)
+    sc = load_scenario(case)
+    env = Environment.realise(sc)
+    return build_plant(sc, env, vessel=vessel_for(sc, env))
+
+
 def _swing(sim, axis: int, speed: float, contact) -> tuple[float, float, float, float, set]:
     """The payload started at ``speed`` m/s along world ``axis`` and stepped until a contact
     that began has ended: (the contact's impulse, the slings' pull along the axis over it,
@@ -62,14 +75,7 @@ def test_a_payload_swung_against_the_hull_side_takes_an_impulse_of_m_dv(tmp_path
     the hull's normal (y), m dv less the slings' pull over the contact (their tensions along
     their directions: the pendulum's restoring force, 4 % of it here), within 1 % (the air's
     drag, 0.4 N, is left out)."""
-    root = Path(__file__).resolve().parents[2]
-    case = tmp_path / "side.toml"
-    case.write_text(f'include = "{root / "scenarios" / "quick.toml"}"\n'
-                    '[sea]\nspectrum = "none"\n[current]\nspeed_m_s = 0.0\n'
-                    '[wind]\nspeed_m_s = 0.0\n[crane]\nslew_deg = -90.0\nboom_length_m = 1.0\n')
-    sc = load_scenario(case)
-    env = Environment.realise(sc)
-    sim = build_plant(sc, env, vessel=vessel_for(sc, env))
+    sim = _calm_lift(tmp_path, "side", '[crane]\nslew_deg = -90.0\nboom_length_m = 1.0\n')
     m, d, h = sim.model, sim.data, sim.lift.handles
     side = -sim.vessel.geometry.beam / 2
     gap = (d.xpos[h.payload][1] + 0.5) - side  # the cube's inner face to the hull's side
@@ -86,15 +92,8 @@ def test_a_payload_swung_against_the_crane_column_takes_an_impulse_of_m_dv(tmp_p
     hung 0.2 m clear of the column on a 1 m boom, started towards it at 0.8 m/s, takes from
     it the impulse of its momentum balance along x (m dv less the slings' pull over the
     contact) within 1 %; the contacts are with the column's geom alone."""
-    root = Path(__file__).resolve().parents[2]
-    case = tmp_path / "column.toml"
-    case.write_text(f'include = "{root / "scenarios" / "quick.toml"}"\n'
-                    '[sea]\nspectrum = "none"\n[current]\nspeed_m_s = 0.0\n'
-                    '[wind]\nspeed_m_s = 0.0\n[crane]\nslew_deg = 0.0\nboom_length_m = 1.0\n'
-                    '[cable]\nlength_m = 2.0\n')
-    sc = load_scenario(case)
-    env = Environment.realise(sc)
-    sim = build_plant(sc, env, vessel=vessel_for(sc, env))
+    sim = _calm_lift(tmp_path, "column", '[crane]\nslew_deg = 0.0\nboom_length_m = 1.0\n'
+                     '[cable]\nlength_m = 2.0\n')
     m, d, h = sim.model, sim.data, sim.lift.handles
     column = int(m.body_geomadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "crane_slew")])
     gap = (d.xpos[h.payload][0] - 0.5) - (d.geom_xpos[column][0] + 0.3)
