@@ -50,6 +50,27 @@ POINT_OUTPUTS = (("current_x", "m/s", "current velocity, x"),
                  ("wind_z", "m/s", "wind velocity, z"),
                  ("elevation", "m", "surface elevation above the point"))
 AXES = ("x", "y", "z")
+# the lift FMU's outputs: name, unit, description (seamujoco.cosim.split.DrivenLift.outputs
+# gives them in this order)
+LIFT_OUTPUTS = (("wire_tension", "N", "wire tension at the crane tip"),
+                ("payload.x", "m", "payload centre of gravity, world x"),
+                ("payload.y", "m", "payload centre of gravity, world y"),
+                ("payload.z", "m", "payload centre of gravity, world z"),
+                ("payload.vx", "m/s", "payload velocity, world x"),
+                ("payload.vy", "m/s", "payload velocity, world y"),
+                ("payload.vz", "m/s", "payload velocity, world z"),
+                ("payload.depth", "m", "payload centre depth below the local surface"),
+                ("payload.submerged_fraction", "1", "submerged fraction of the payload"),
+                ("payload.buoyancy", "N", "buoyancy of the payload"),
+                ("payload.wave_force_x", "N", "wave force on the payload, world x"),
+                ("payload.wave_force_y", "N", "wave force on the payload, world y"),
+                ("payload.wave_force_z", "N", "wave force on the payload, world z"),
+                ("payload.slamming", "N", "slamming force on the payload"),
+                ("crane_tip.x", "m", "crane tip, world x"),
+                ("crane_tip.y", "m", "crane tip, world y"),
+                ("crane_tip.z", "m", "crane tip, world z"),
+                ("wire_length", "m", "wire paid out"))
+LIFT_OUTPUT_NAMES = tuple(name for name, _unit, _text in LIFT_OUTPUTS)
 
 UNITS = {"s": {"s": 1}, "m": {"m": 1}, "m/s": {"m": 1, "s": -1}, "m/s2": {"m": 1, "s": -2},
          "kg/m3": {"kg": 1, "m": -3}, "m2/s": {"m": 2, "s": -1}, "rad": {"rad": 1},

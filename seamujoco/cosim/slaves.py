@@ -588,27 +588,7 @@ class VesselSlave(_EnvironmentConsumer):
                 self.set_value(name, value)
 
 
-_LIFT_OUTPUTS = (("wire_tension", "N", "wire tension at the crane tip"),
-                 ("payload.x", "m", "payload centre of gravity, world x"),
-                 ("payload.y", "m", "payload centre of gravity, world y"),
-                 ("payload.z", "m", "payload centre of gravity, world z"),
-                 ("payload.vx", "m/s", "payload velocity, world x"),
-                 ("payload.vy", "m/s", "payload velocity, world y"),
-                 ("payload.vz", "m/s", "payload velocity, world z"),
-                 ("payload.depth", "m", "payload centre depth below the local surface"),
-                 ("payload.submerged_fraction", "1", "submerged fraction of the payload"),
-                 ("payload.buoyancy", "N", "buoyancy of the payload"),
-                 ("payload.wave_force_x", "N", "wave force on the payload, world x"),
-                 ("payload.wave_force_y", "N", "wave force on the payload, world y"),
-                 ("payload.wave_force_z", "N", "wave force on the payload, world z"),
-                 ("payload.slamming", "N", "slamming force on the payload"),
-                 ("crane_tip.x", "m", "crane tip, world x"),
-                 ("crane_tip.y", "m", "crane tip, world y"),
-                 ("crane_tip.z", "m", "crane tip, world z"),
-                 ("wire_length", "m", "wire paid out"))
 
-
-_LIFT_NAMES = tuple(name for name, _unit, _text in _LIFT_OUTPUTS)
 _PAYLOAD_FLOW = tuple(f"payload_flow.{axis}" for axis in ports.AXES)
 
 
@@ -628,7 +608,7 @@ class LiftSlave(_EnvironmentConsumer):
                             start=1.0 if name == "vessel.qw" else 0.0)
         for name, text in zip(CRANE_LOAD, _CRANE_LOAD_TEXT, strict=True):
             self._real_port(name, _OUT, "N" if ".f" in name else "N.m", text)
-        for name, unit, text in _LIFT_OUTPUTS:
+        for name, unit, text in ports.LIFT_OUTPUTS:
             self._real_port(name, _OUT, unit, text)
         self.time = 0.0
         self.lift = None
@@ -660,7 +640,7 @@ class LiftSlave(_EnvironmentConsumer):
         self.lift.advance(self.values(MOTION), step_size)
 
     def _publish(self) -> None:
-        out = self.lift.outputs()  # in the order of _LIFT_NAMES (split.OUTPUTS)
-        self.set_values(_LIFT_NAMES, out)
+        out = self.lift.outputs()  # in the order of ports.LIFT_OUTPUT_NAMES
+        self.set_values(ports.LIFT_OUTPUT_NAMES, out)
         self.set_values(CRANE_LOAD, self.lift.crane_load())
         self.set_values(_PAYLOAD_FLOW, out[1:4])  # asked for where the payload is

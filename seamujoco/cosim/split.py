@@ -11,6 +11,7 @@ import numpy as np
 
 from seamujoco.control.dp_loop import DPSimulation
 from seamujoco.control.operator import LiftOperator
+from seamujoco.cosim.ports import LIFT_OUTPUT_NAMES as OUTPUTS
 from seamujoco.cosim.ports import cross
 from seamujoco.model import lift
 from seamujoco.plant import _step_kernel
@@ -158,12 +159,3 @@ class DrivenLift:
         values[14:17] = d.site_xpos[h.tip_site]
         values[17] = self.lift.length
         return values
-
-
-# DrivenLift.outputs, by the co-simulation's port names (their channels in seamujoco run:
-# wire_tension_N, payload_x_m ..., payload_depth_m, submerged_fraction, buoyancy_N,
-# wave_force_x_N ..., slamming_force_N, crane_tip_x_m ...; wire_length the winch's length)
-OUTPUTS = ("wire_tension", "payload.x", "payload.y", "payload.z", "payload.vx", "payload.vy",
-           "payload.vz", "payload.depth", "payload.submerged_fraction", "payload.buoyancy",
-           "payload.wave_force_x", "payload.wave_force_y", "payload.wave_force_z",
-           "payload.slamming", "crane_tip.x", "crane_tip.y", "crane_tip.z", "wire_length")

@@ -445,7 +445,7 @@ def test_the_lift_fmus_outputs_are_the_runs_channels_of_the_same_state():
     """DrivenLift.outputs, read straight from the arrays in the order of the lift FMU's
     ports, against the run's own channels (LiftLoads.channels) of the same state after a
     few steps on a moving vessel: the same numbers to the bit, the ports in that order."""
-    from seamujoco.cosim import slaves, split
+    from seamujoco.cosim import split
 
     sc = load_scenario(WAVEZONE)
     lift = split.DrivenLift(sc, Environment.realise(sc))
@@ -466,5 +466,5 @@ def test_the_lift_fmus_outputs_are_the_runs_channels_of_the_same_state():
     for port, channel in names.items():
         assert out[port] == channels[channel], port
     assert out["wire_length"] == lift.lift.length
-    assert split.OUTPUTS == tuple(name for name, _u, _t in slaves._LIFT_OUTPUTS)
+    assert split.OUTPUTS == tuple(name for name, _u, _t in ports.LIFT_OUTPUTS)
 
