@@ -174,14 +174,22 @@ int seamujoco_fast_ports(int slot, double* reals, const unsigned char* is_real, 
     return 1;
 }
 
-static fast_ports* fast_of(fmi2Component c)
+/* the slot of an instance, -1 where it has none */
+static int slot_of(fmi2Component c)
 {
-    for (int i = 0; i < FAST_SLOTS; i++) {
+    for (int i = 0; c != NULL && i < FAST_SLOTS; i++) {
         if (__atomic_load_n(&fast[i].component, __ATOMIC_ACQUIRE) == c) {
-            return __atomic_load_n(&fast[i].flags, __ATOMIC_ACQUIRE) ? &fast[i] : NULL;
+            return i;
         }
     }
-    return NULL;
+    return -1;
+}
+
+/* the fast ports of an instance, NULL until its slave has handed them over */
+static fast_ports* fast_of(fmi2Component c)
+{
+    int i = slot_of(c);
+    return i >= 0 && __atomic_load_n(&fast[i].flags, __ATOMIC_ACQUIRE) ? &fast[i] : NULL;
 }
 
 static int fast_refs(const fast_ports* p, const fmi2ValueReference vr[], size_t n)
@@ -197,7 +205,7 @@ static int fast_refs(const fast_ports* p, const fmi2ValueReference vr[], size_t 
 fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                        fmi2Real value[])
 {
-    fast_ports* p = c != NULL ? fast_of(c) : NULL;
+    fast_ports* p = fast_of(c);
     if (p != NULL && p->flags[0] != 0.0 && !(p->flags[3] != 0.0 && p->flags[2] != 0.0)
         && fast_refs(p, vr, n)) {
         for (size_t i = 0; i < n; i++) {
@@ -219,7 +227,7 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                        const fmi2Real value[])
 {
-    fast_ports* p = c != NULL ? fast_of(c) : NULL;
+    fast_ports* p = fast_of(c);
     if (p != NULL && p->flags[1] != 0.0 && fast_refs(p, vr, n)) {
         for (size_t i = 0; i < n; i++) {
             p->reals[vr[i]] = value[i];
@@ -302,12 +310,9 @@ fmi2Status fmi2Reset(fmi2Component c)
             return 4;
         }
     }
-    int slot = -1;
-    for (int i = 0; c != NULL && i < FAST_SLOTS; i++) {
-        if (__atomic_load_n(&fast[i].component, __ATOMIC_ACQUIRE) == c) {
-            __atomic_store_n(&fast[i].flags, NULL, __ATOMIC_RELEASE);
-            slot = i;
-        }
+    int slot = slot_of(c);
+    if (slot >= 0) {
+        __atomic_store_n(&fast[slot].flags, NULL, __ATOMIC_RELEASE);
     }
     instantiating = slot;
     fmi2Status status = target(c);
@@ -386,11 +391,10 @@ FORWARD(fmi2Status, fmi2GetStringStatus, (fmi2Component c, int kind, fmi2String*
 void fmi2FreeInstance(fmi2Component c)
 {
     static void (*target)(fmi2Component) = NULL;
-    for (int i = 0; c != NULL && i < FAST_SLOTS; i++) {
-        if (__atomic_load_n(&fast[i].component, __ATOMIC_ACQUIRE) == c) {
-            __atomic_store_n(&fast[i].flags, NULL, __ATOMIC_RELEASE);
-            __atomic_store_n(&fast[i].component, NULL, __ATOMIC_RELEASE);
-        }
+    int slot = slot_of(c);
+    if (slot >= 0) {
+        __atomic_store_n(&fast[slot].flags, NULL, __ATOMIC_RELEASE);
+        __atomic_store_n(&fast[slot].component, NULL, __ATOMIC_RELEASE);
     }
     if (target == NULL) {
         *(void**)(&target) = symbol("fmi2FreeInstance");
