@@ -32,6 +32,11 @@ import numpy as np
 SPREADING = 0.094
 
 
+def disc_area(diameter: float) -> float:
+    """A disc's area, pi D^2 / 4 (m^2), of a diameter D (m)."""
+    return 0.25 * math.pi * diameter * diameter
+
+
 def induced_velocity(thrust, area, rho: float, inflow=0.0):
     """The disc's induced velocity v_i (m/s) for a thrust T (N) on a disc of area A (m^2) in
     water of density rho (kg/m^3) with the axial inflow V_a (m/s, along the thrust's jet
@@ -64,7 +69,7 @@ def efflux(thrust: float, diameter: float, rho: float) -> tuple[float, float]:
     """(u_0, d_0): the fully contracted slipstream of a disc of diameter D (m) giving the
     thrust T (N) at bollard: u_0 = 2 v_i = sqrt(2 T / (rho A)) (m/s) through half the disc's
     area, d_0 = D / sqrt(2) (m); its momentum flux rho u_0^2 pi d_0^2 / 4 is T."""
-    area = 0.25 * math.pi * diameter * diameter
+    area = disc_area(diameter)
     return math.sqrt(2.0 * max(thrust, 0.0) / (rho * area)), diameter / math.sqrt(2.0)
 
 
@@ -134,7 +139,7 @@ def delivered_thrust(commanded: float, diameter: float, rho: float, inflow: floa
     submergence factor."""
     if commanded <= 0.0:
         return 0.0, 1.0, float(submerged)
-    area = 0.25 * math.pi * diameter * diameter
+    area = disc_area(diameter)
     vi = float(induced_velocity(commanded, area, rho))
     thrust, _ = thrust_at_power(commanded * vi, area, rho, max(float(inflow), 0.0))
     inflow_factor = thrust / commanded
