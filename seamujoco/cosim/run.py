@@ -336,7 +336,7 @@ class _LastValues:
         self._refs_at, self._count = self._refs.ctypes.data, len(references)
         # row k's values (after its time) start at first + k * stride: the table is C-ordered
         assert table.flags.c_contiguous and table.dtype == np.float64
-        self._table = table
+        self._table = table  # held: the reader writes into its buffer
         self._first, self._stride = table.ctypes.data + 8, table.strides[0]
 
     def into_row(self, k: int) -> None:

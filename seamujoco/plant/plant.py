@@ -288,9 +288,9 @@ class Plant(SteppedModel):
             q = m.jnt_qposadr[swing]
             d.qpos[q:q + 4] = plumb
             self.lift.settle()
-            hull_rate = d.xmat[h.body].reshape(3, 3) @ hull_rate  # world axes
+            world_rate = d.xmat[h.body].reshape(3, 3) @ hull_rate
             adr = m.jnt_dofadr[swing]
-            d.qvel[adr:adr + 3] = -d.xmat[top].reshape(3, 3).T @ hull_rate
+            d.qvel[adr:adr + 3] = -d.xmat[top].reshape(3, 3).T @ world_rate
             mujoco.mj_forward(m, d)
             velocity = np.zeros(6)
             mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, self.lift.handles.hook,
