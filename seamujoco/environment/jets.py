@@ -28,8 +28,8 @@ import math
 
 import numpy as np
 
-#: the half-width spreading rate b_1/2 / x of a round turbulent jet (physics.md: 0.085-0.10)
-SPREADING = 0.094
+from seamujoco.environment import _jets_kernel
+from seamujoco.environment._jets_kernel import SOURCE_WIDTH, SPREADING
 
 
 def disc_area(diameter: float) -> float:
@@ -51,18 +51,7 @@ def thrust_at_power(power: float, area: float, rho: float, inflow: float = 0.0) 
     ideal power P (W) in an axial inflow V_a >= 0 (m/s): P = T (V_a + v_i) with
     T = 2 rho A (V_a + v_i) v_i, so P = 2 rho A v_i (V_a + v_i)^2, solved for v_i by Newton's
     method from the bollard value (the left side grows monotonically in v_i >= 0)."""
-    if power <= 0.0:
-        return 0.0, 0.0
-    k = 2.0 * rho * area
-    vi = (power / k) ** (1.0 / 3.0)  # the bollard root (V_a = 0): P = k v_i^3
-    for _ in range(60):
-        f = k * vi * (inflow + vi) ** 2 - power
-        slope = k * (inflow + vi) * (inflow + 3.0 * vi)
-        step = f / slope
-        vi = max(vi - step, 0.5 * vi)
-        if abs(step) <= 1e-14 * max(vi, 1e-12):
-            break
-    return k * (inflow + vi) * vi, vi
+    return _jets_kernel.thrust_at_power(float(power), float(area), float(rho), float(inflow))
 
 
 def efflux(thrust: float, diameter: float, rho: float) -> tuple[float, float]:
@@ -79,8 +68,17 @@ def decay_constant(spreading: float = SPREADING) -> float:
     return math.sqrt(0.5 * math.log(2.0) / spreading**2)
 
 
-def jet_velocity(points, origin, axis, thrust: float, diameter: float, rho: float,
-                 spreading: float = SPREADING) -> np.ndarray:
+def jet_source(origin, axis, thrust: float, diameter: float, rho: float) -> np.ndarray:
+    """The jet source row (seamujoco.environment._jets_kernel.SOURCE_FIELDS) of a thruster
+    whose disc is at ``origin`` (3,) m, throwing the water along ``axis`` (3,) (normalised
+    here), giving ``thrust`` N with a disc of ``diameter`` m: its efflux velocity from
+    ``efflux``."""
+    a = np.asarray(axis, dtype=float)
+    u0, _ = efflux(thrust, diameter, rho)
+    return np.concatenate([np.asarray(origin, float), a / np.linalg.norm(a), [diameter, u0]])
+
+
+def jet_velocity(points, origin, axis, thrust: float, diameter: float, rho: float) -> np.ndarray:
     """The jet's velocity (N, 3) m/s at points (N, 3) m, world axes, of a thruster whose disc
     is at ``origin`` (3,) m, its jet along the unit vector ``axis`` (3,) (the direction the
     water is thrown, opposite to the thrust on the vessel), giving ``thrust`` N with a disc
@@ -91,40 +89,21 @@ def jet_velocity(points, origin, axis, thrust: float, diameter: float, rho: floa
 
     along ``axis``; zero upstream of the disc (x < 0). (u_0, d_0): ``efflux``; B:
     ``decay_constant``. The momentum flux through every section downstream is the thrust."""
-    pts = np.asarray(points, dtype=float).reshape(-1, 3)
-    out = np.zeros(pts.shape)
-    u0, d0 = efflux(thrust, diameter, rho)
-    if u0 == 0.0:
-        return out
-    a = np.asarray(axis, dtype=float)
-    a = a / np.linalg.norm(a)
-    rel = pts - np.asarray(origin, dtype=float)
-    x = rel @ a
-    r2 = np.einsum("ij,ij->i", rel, rel) - x * x
-    b = decay_constant(spreading)
-    xv = np.maximum(x, 0.0) + b * d0
-    half = spreading * xv
-    speed = np.where(x >= 0.0, b * u0 * d0 / xv * np.exp(-math.log(2.0) * np.maximum(r2, 0.0)
-                                                         / (half * half)), 0.0)
-    return speed[:, None] * a
+    return jets_velocity(points, [origin], [axis], [thrust], [diameter], rho)
 
 
-def jets_velocity(points, origins, axes, thrusts, diameters, rho: float,
-                  spreading: float = SPREADING) -> np.ndarray:
+def jets_velocity(points, origins, axes, thrusts, diameters, rho: float) -> np.ndarray:
     """The velocity (N, 3) m/s the jets of J thrusters add at points (N, 3) m: the sum of each
     jet's field (``jet_velocity``), as the paper proposes for wave particle velocities.
     origins, axes (J, 3); thrusts (J,) N; diameters (J,) m. A jet adds nothing upstream of its
     own disc, and nothing at zero thrust."""
-    pts = np.asarray(points, dtype=float).reshape(-1, 3)
-    total = np.zeros(pts.shape)
-    for origin, axis, thrust, diameter in zip(np.reshape(origins, (-1, 3)),
-                                              np.reshape(axes, (-1, 3)),
-                                              np.ravel(thrusts), np.ravel(diameters),
-                                              strict=True):
-        if thrust > 0.0:
-            total += jet_velocity(pts, origin, axis, float(thrust), float(diameter), rho,
-                                  spreading)
-    return total
+    pts = np.ascontiguousarray(np.asarray(points, dtype=float).reshape(-1, 3))
+    sources = np.array([jet_source(o, a, t, d, rho) for o, a, t, d in zip(
+        np.reshape(origins, (-1, 3)), np.reshape(axes, (-1, 3)), np.ravel(thrusts),
+        np.ravel(diameters), strict=True)]).reshape(-1, SOURCE_WIDTH)
+    velocity = np.zeros((3, len(pts)))
+    _jets_kernel.add_jets_kernel(sources, pts, len(pts), velocity)
+    return velocity.T.copy()
 
 
 def delivered_thrust(commanded: float, diameter: float, rho: float, inflow: float,
@@ -139,11 +118,9 @@ def delivered_thrust(commanded: float, diameter: float, rho: float, inflow: floa
     submergence factor."""
     if commanded <= 0.0:
         return 0.0, 1.0, float(submerged)
-    area = disc_area(diameter)
-    vi = float(induced_velocity(commanded, area, rho))
-    thrust, _ = thrust_at_power(commanded * vi, area, rho, max(float(inflow), 0.0))
-    inflow_factor = thrust / commanded
-    return commanded * inflow_factor * float(submerged), inflow_factor, float(submerged)
+    factor = _jets_kernel.inflow_factor(float(commanded), disc_area(diameter), float(rho),
+                                        float(inflow))
+    return commanded * factor * float(submerged), factor, float(submerged)
 
 
 def submerged_disc_fraction(depth: float, radius: float) -> float:
@@ -151,9 +128,7 @@ def submerged_disc_fraction(depth: float, radius: float) -> float:
     ``depth`` m below the local surface (negative: above it), radius R m: the circular
     segment below a chord at height -depth from the centre,
     f = (acos(h / R) R^2 - h sqrt(R^2 - h^2)) / (pi R^2), h = -depth clipped to [-R, R]."""
-    h = min(max(-depth, -radius), radius)
-    segment = math.acos(h / radius) * radius * radius - h * math.sqrt(radius * radius - h * h)
-    return segment / (math.pi * radius * radius)
+    return _jets_kernel.submerged_fraction(float(depth), float(radius))
 
 
 def abs_tandem_fraction(spacing_diameters):

@@ -300,7 +300,20 @@ class ThrusterSettings(_Settings):
     rate_N_s: Range(0.0, 1.0e9, above=True)
     """Largest change of each force component per second."""
     time_constant_s: Range(0.01, 1000.0) = 1.0
+    diameter_m: Range(0.05, 20.0) | None = None
+    """The propeller's (the actuator disc's) diameter, for its jet and its losses ([dp] jets).
+    Default: the disc that takes max_thrust_N at a loading of JET_DISC_LOADING_PA (a choice,
+    stated: 100 kPa, an efflux of some 14 m/s at full thrust)."""
 
+    def disc_diameter(self) -> float:
+        """diameter_m, or the default's: D = sqrt(4 T_max / (pi q)), q the disc loading."""
+        if self.diameter_m is not None:
+            return self.diameter_m
+        return math.sqrt(4.0 * self.max_thrust_N / (math.pi * JET_DISC_LOADING_PA))
+
+
+JET_DISC_LOADING_PA = 1.0e5
+"""The thrust per disc area (N/m^2) of a thruster whose diameter_m is not given."""
 
 DEFAULT_THRUSTERS = [
     ThrusterSettings(name="azimuth_port", kind="azimuth", x_m=-16.0, y_m=3.0, max_thrust_N=150e3,
@@ -425,6 +438,18 @@ class DPSettings(_Settings):
     heading_priority: Range(1.0e-6, 1.0e12) = 1.0e4
     position_noise_m: Range(0.0, 100.0) = 0.0
     heading_noise_rad: Angle(0.0, 90.0) = Field(0.0, alias="heading_noise_deg")
+    jets: bool = False
+    """Level 4 (issue 33): each thruster's jet in the shared environment, seen by the payload,
+    the wire and the other thrusters, and each thruster's delivered thrust cut by the inflow
+    at its disc and by the part of its disc out of the water (seamujoco.environment.jets).
+    Needs allocation = "thrusters"; false: today's results, to the bit."""
+
+    @model_validator(mode="after")
+    def _jets_need_thrusters(self) -> DPSettings:
+        if self.jets and self.allocation != "thrusters":
+            raise ValueError('jets: needs allocation = "thrusters" (a direct load has no '
+                             'propulsor to throw a jet)')
+        return self
 
 
 class EnvironmentSettings(_Settings):

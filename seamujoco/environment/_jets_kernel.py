@@ -1,0 +1,106 @@
+"""The compiled forms of the propulsor jets (seamujoco.environment.jets gives the laws and
+their sources): the velocity the jets add at points, a disc's thrust at a given power in an
+inflow, the submerged part of a disc. The step's kernels call them; jets.py's functions are
+these, over numpy arrays.
+
+A jet source is a row of SOURCE_FIELDS (world axes, SI): the disc's centre (m), the unit
+vector the water is thrown along, the disc's diameter D (m) and the efflux velocity u_0 (m/s)
+of its fully contracted slipstream (d_0 = D / sqrt 2); u_0 = 0: no jet.
+"""
+
+from __future__ import annotations
+
+import math
+
+from seamujoco._compiled import cached_njit
+
+SOURCE_FIELDS = ("x", "y", "z", "axis_x", "axis_y", "axis_z", "diameter", "efflux")
+SOURCE_WIDTH = len(SOURCE_FIELDS)
+
+SPREADING = 0.094
+"""The half-width spreading rate b_1/2 / x of a round turbulent jet (physics.md: 0.085-0.10)."""
+LN2 = math.log(2.0)
+DECAY = math.sqrt(0.5 * LN2) / SPREADING
+"""B = sqrt(c / 2), c = ln 2 / s^2: the centreline law u_c = B u_0 d_0 / x that conserves the
+Gaussian jet's momentum flux rho u_c^2 pi x^2 / (2 c) = rho u_0^2 pi d_0^2 / 4."""
+SQRT_HALF = math.sqrt(0.5)
+
+
+@cached_njit(refcounts=False, inline="always")
+def jets_at(sources, x, y, z, skip):
+    """The velocity (u, v, w) m/s that the jets ``sources`` (J, SOURCE_WIDTH) add at the point
+    (x, y, z) m, the jet of row ``skip`` left out (-1: none): for each, with x' the distance
+    downstream of its disc plus the virtual origin B d_0, r the distance from its axis,
+
+        u = B u_0 d_0 / x' exp(-ln 2 (r / (s x'))^2)    along its axis, downstream only."""
+    u = v = w = 0.0
+    for j in range(sources.shape[0]):
+        u0 = sources[j, 7]
+        if j == skip or not u0 > 0.0:
+            continue
+        ax, ay, az = sources[j, 3], sources[j, 4], sources[j, 5]
+        rx, ry, rz = x - sources[j, 0], y - sources[j, 1], z - sources[j, 2]
+        along = rx * ax + ry * ay + rz * az
+        if along < 0.0:
+            continue
+        d0 = sources[j, 6] * SQRT_HALF
+        xv = along + DECAY * d0
+        half = SPREADING * xv
+        r2 = max(rx * rx + ry * ry + rz * rz - along * along, 0.0)
+        speed = DECAY * u0 * d0 / xv * math.exp(-LN2 * r2 / (half * half))
+        u += speed * ax
+        v += speed * ay
+        w += speed * az
+    return u, v, w
+
+
+@cached_njit(refcounts=False)
+def add_jets_kernel(sources, points, n, velocity):
+    """Adds the jets' velocity at the first n of points (N, 3) m to velocity (3, N) m/s (the
+    rows of the wave kinematics), in place."""
+    for i in range(n):
+        u, v, w = jets_at(sources, points[i, 0], points[i, 1], points[i, 2], -1)
+        velocity[0, i] += u
+        velocity[1, i] += v
+        velocity[2, i] += w
+
+
+@cached_njit(refcounts=False)
+def thrust_at_power(power, area, rho, inflow):
+    """(T N, v_i m/s): the thrust and induced velocity of a disc of area A (m^2) at the ideal
+    power P (W) in an axial inflow V_a >= 0 (m/s): P = T (V_a + v_i), T = 2 rho A (V_a + v_i)
+    v_i, so P = 2 rho A v_i (V_a + v_i)^2, solved by Newton's method from the bollard root
+    P = 2 rho A v_i^3 (the left side grows monotonically in v_i >= 0)."""
+    if not power > 0.0:
+        return 0.0, 0.0
+    k = 2.0 * rho * area
+    vi = (power / k) ** (1.0 / 3.0)
+    for _ in range(60):
+        f = k * vi * (inflow + vi) ** 2 - power
+        step = f / (k * (inflow + vi) * (inflow + 3.0 * vi))
+        vi = max(vi - step, 0.5 * vi)
+        if abs(step) <= 1e-14 * max(vi, 1e-12):
+            break
+    return k * (inflow + vi) * vi, vi
+
+
+@cached_njit(refcounts=False)
+def inflow_factor(thrust, area, rho, inflow):
+    """The thrust kept, T(V_a) / T_0, by a disc giving T_0 = ``thrust`` N at bollard when it
+    meets the axial inflow V_a m/s at the same power P = T_0 v_i0 (v_i0 = sqrt(T_0 / (2 rho
+    A))); an inflow against the jet (V_a < 0) is taken as none."""
+    if not thrust > 0.0:
+        return 1.0
+    vi = math.sqrt(thrust / (2.0 * rho * area))
+    kept, _ = thrust_at_power(thrust * vi, area, rho, max(inflow, 0.0))
+    return kept / thrust
+
+
+@cached_njit(refcounts=False)
+def submerged_fraction(depth, radius):
+    """The fraction (0..1) of a vertical disc of radius R (m) below the surface, its centre
+    ``depth`` m below it (negative: above): the circular segment below the chord at
+    h = -depth from the centre, f = (acos(h / R) R^2 - h sqrt(R^2 - h^2)) / (pi R^2)."""
+    h = min(max(-depth, -radius), radius)
+    segment = math.acos(h / radius) * radius * radius - h * math.sqrt(radius * radius - h * h)
+    return segment / (math.pi * radius * radius)
