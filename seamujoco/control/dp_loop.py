@@ -24,7 +24,17 @@ from seamujoco.control.dp import (
 from seamujoco.conventions import rng_for
 from seamujoco.hydro.rao import low_frequency_model
 from seamujoco.plant.plant import Plant
-from seamujoco.plant.thrusters import ThrusterPlant, direct_body_load
+from seamujoco.plant.lift_loads import current_table
+from seamujoco.plant.thrusters import (
+    AXIAL_INFLOW,
+    DELIVERED,
+    INFLOW_FACTOR,
+    OPEN_WATER,
+    SUBMERGENCE_FACTOR,
+    JetPublisher,
+    ThrusterPlant,
+    direct_body_load,
+)
 
 
 def thruster_layout(vessel) -> list[Thruster]:
@@ -75,12 +85,22 @@ class DPSimulation:
             start = self.controller.warm_start(self.steady_load_ned())
             if self.thrusters is not None:
                 self.thrusters.command = start.copy()
-                self.thrusters.force = start.copy()
+                self.thrusters.force[:] = start
             else:
                 self._direct = start
+        self.jets = None  # level 4: the thrusters' jets and losses
+        if dp.jets:
+            h = sim.handles
+            self.jets = JetPublisher(
+                self.thrusters, [t.disc_diameter() for t in vessel.settings.thrusters], sim.env,
+                sim.data.qpos[h.qpos:h.qpos + 7], sim.data.qvel[h.dof:h.dof + 6],
+                current_table(sim.env))
+            if sim.lift is not None:
+                sim.lift.see_jets(self.jets.sources)
         self.measurements: list[np.ndarray] = []
         self.times: list[float] = []
         self.actual_forces: list[np.ndarray] = []
+        self.jet_states: list[np.ndarray] = []
 
     def steady_load_ned(self) -> np.ndarray:
         """The steady environmental load on the hull at its pose now, NED (N, N, N m)."""
@@ -114,13 +134,26 @@ class DPSimulation:
             y = self.measure()
             self.measurements.append(y)
             self.times.append(sim.data.time)
+            if self.jets is not None:
+                self.jets.update(sim.data.time)
+                self.jet_states.append(self.jets.state.copy())
             out = self.controller.update(sim.data.time, y)
             if self.thrusters is not None:
-                self.actual_forces.append(self.thrusters.force.copy())
+                self.actual_forces.append(self.delivered_forces())
                 self.thrusters.command = out
             else:
                 self._direct = out
                 self.apply_direct()
+
+    def delivered_forces(self) -> np.ndarray:
+        """The force components the thrusters deliver now (N, body FRD): their lagged forces,
+        times their thruster's two level-4 factors where jets are on."""
+        force = self.thrusters.force.copy()
+        if self.jets is not None:
+            state = self.jets.state
+            force *= (state[:, INFLOW_FACTOR] * state[:, SUBMERGENCE_FACTOR])[
+                self.thrusters.allocator.owner]
+        return force
 
     # ---- as a step hook of the run (seamujoco.runs.runner._StepLoop) ----------------------
     def before_steps(self, k: int) -> None:
@@ -166,6 +199,13 @@ class DPSimulation:
             commands = np.array([alloc.thruster_commands(f) for f in forces])
             extra = {"tau_actual": actual @ alloc.b.T,
                      "thrust_N": commands[:, :, 0], "thrust_angle_rad": commands[:, :, 1]}
+            if self.jets is not None:
+                jets = np.array(self.jet_states)
+                extra.update({"thrust_open_water_N": jets[:, :, OPEN_WATER],
+                              "thrust_delivered_N": jets[:, :, DELIVERED],
+                              "inflow_factor": jets[:, :, INFLOW_FACTOR],
+                              "submergence_factor": jets[:, :, SUBMERGENCE_FACTOR],
+                              "axial_inflow_m_s": jets[:, :, AXIAL_INFLOW]})
         return {**extra,
             "time": np.array(self.times),
             "eta_measured": np.array(self.measurements),

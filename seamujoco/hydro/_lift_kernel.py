@@ -9,6 +9,9 @@ Environment inputs, realised once from the shared Environment:
   from the same components, so the payload sees the sea every other model sees.
   current (Z, 3): rows (z, u_x, u_y) on a uniform grid in z from the seabed (or 500 m) to 0,
   sampled from Environment.current_velocity and interpolated linearly.
+  jets (J, SOURCE_WIDTH): the propulsors' jet sources (seamujoco.environment._jets_kernel,
+  level 4), their velocity added to the waves' at every point (none: J = 0); the publisher
+  (seamujoco.plant.thrusters.JetPublisher, a co-simulation port) writes them in place.
   wind_mean (Z,), gust_amp (Z, M) on a uniform grid in height from 0 to WIND_TOP, sampled from
   the wind field: u(z, t) = U(z) + sum_m a_m(z) cos(2 pi f_m t + phi_m), along the wind
   direction; gust (2, M) rows 2 pi f_m, phi_m.
@@ -27,6 +30,7 @@ from seamujoco.environment._airy_kernels import (
     kinematics_kernel,
     kinematics_scratch,
 )
+from seamujoco.environment._jets_kernel import add_jets_kernel
 from seamujoco.hydro._parts_kernel import (
     CYLINDER,
     MESH,
@@ -253,7 +257,7 @@ def _add_payload_added_mass(rho, rot, parts, mass_matrix, m_index, m_rows, m_col
 
 
 @cached_njit(refcounts=False, fastmath={"contract"})
-def lift_loads_kernel(t, params, waves, current, wind_mean, gust_amp, gust, payload, parts,
+def lift_loads_kernel(t, params, waves, current, jets, wind_mean, gust_amp, gust, payload, parts,
                       tuggers, hook, wire, xpos, xmat, xipos, cvel, subtree_com, rootid, xfrc,
                       mass_matrix, m_index, m_rows, m_cols, qpos, qfrc_applied, axial,
                       slide_qpos, slide_dof, top_links, body_mass, material_lag, top_weight,
@@ -304,6 +308,8 @@ def lift_loads_kernel(t, params, waves, current, wind_mean, gust_amp, gust, payl
     points[at_hook, 0], points[at_hook, 1], points[at_hook, 2] = (xpos[hook, 0], xpos[hook, 1],
                                                                   xpos[hook, 2])
     kinematics_kernel(points, t, waves, p.depth, p.wheeler > 0.5, rho * g, sea, kinematics_work)
+    if jets.shape[0] > 0:  # level 4: the propulsors' jets on the waves' particle velocity
+        add_jets_kernel(jets, points, at_hook + 1, vel)
     cosine_series(t, gust[0], gust[1], series)
     wcos, wsin = p.wind_cos, p.wind_sin
     z0, dzc, dzw = p.current_z0, p.current_dz, p.wind_dz

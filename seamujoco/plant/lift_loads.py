@@ -17,6 +17,7 @@ import numpy as np
 
 from seamujoco._compiled import named_record
 from seamujoco.environment import Environment, SpecLevel
+from seamujoco.environment._jets_kernel import SOURCE_WIDTH
 from seamujoco.environment.waves import BuildUp
 from seamujoco.hydro import _lift_kernel
 from seamujoco.hydro.parts import box_part, stepped_parts
@@ -51,6 +52,18 @@ _CURRENT_SPACING = 0.25  # m, grid of the tabulated current profile
 _WIND_SPACING = 0.25  # m, grid of the tabulated wind profile and gust amplitudes
 _WIND_TOP = 100.0  # m, held constant above
 _DEEP_TABLE = 500.0  # m, depth of the current table in deep water
+_JETS_ARGUMENT = 3  # the jet sources' place among the lift kernel's arguments after t
+
+
+def current_table(env: Environment) -> np.ndarray:
+    """The environment's current profile tabulated every _CURRENT_SPACING m of depth from
+    the seabed (or _DEEP_TABLE m) to 0: rows (z, u_x, u_y), m and m/s, as the kernels
+    interpolate it (seamujoco.hydro._lift_kernel)."""
+    depth = env.water_depth
+    bottom = -depth if math.isfinite(depth) else -_DEEP_TABLE
+    zc = np.linspace(bottom, 0.0, max(2, round(-bottom / _CURRENT_SPACING) + 1))
+    cur = env.current_velocity(np.column_stack([np.zeros_like(zc), np.zeros_like(zc), zc]))
+    return np.ascontiguousarray(np.column_stack([zc, cur[:, 0], cur[:, 1]]))
 
 
 class LiftLoads:
@@ -88,10 +101,8 @@ class LiftLoads:
             [wv.amplitude, wv.omega, wv.kx, wv.ky, wv.wavenumber, wv.phase]))
         self.build_up = BuildUp(self.waves[0], env.build_up)
         depth = env.water_depth
-        bottom = -depth if math.isfinite(depth) else -_DEEP_TABLE
-        zc = np.linspace(bottom, 0.0, max(2, round(-bottom / _CURRENT_SPACING) + 1))
-        cur = env.current_velocity(np.column_stack([np.zeros_like(zc), np.zeros_like(zc), zc]))
-        self.current = np.ascontiguousarray(np.column_stack([zc, cur[:, 0], cur[:, 1]]))
+        self.current = current_table(env)
+        self.jets = np.zeros((0, SOURCE_WIDTH))  # level 4: none until see_jets
         zw = np.linspace(0.0, _WIND_TOP, round(_WIND_TOP / _WIND_SPACING) + 1)
         wind = env.wind
         self.wind_mean = np.asarray(wind.mean_speed(zw), float)
@@ -136,8 +147,8 @@ class LiftLoads:
             wind_cd=c.wind_drag, wire_d=params.wire_diameter, wire_cn=c.wire_drag_normal,
             wire_ct=c.wire_drag_tangential, segment=params.wire_length / params.segments,
             wind_cos=math.cos(wind.direction), wind_sin=math.sin(wind.direction),
-            payout_speed=0.0, current_z0=bottom,
-            current_dz=zc[1] - zc[0], wind_dz=zw[1] - zw[0], payout_rate=0.0,
+            payout_speed=0.0, current_z0=self.current[0, 0],
+            current_dz=self.current[1, 0] - self.current[0, 0], wind_dz=zw[1] - zw[0], payout_rate=0.0,
             hook_volume=params.hook_displacement, hook_drag_area=params.hook_drag,
             wire_area=params.wire_metallic_area, dt=model.opt.timestep,
             wire_ca=c.wire_added_mass, hook_ca=c.hook_added_mass))
@@ -153,7 +164,7 @@ class LiftLoads:
         h, d = self.handles, data
         # the kernel's arrays after t: views into MjData and our own, the same every step
         self.kernel_arguments = (
-            self.kernel_record, self.waves, self.current, self.wind_mean, self.gust_amp, self.gust,
+            self.kernel_record, self.waves, self.current, self.jets, self.wind_mean, self.gust_amp, self.gust,
             h.payload, self.parts, self.tuggers, h.hook, h.wire_ids, d.xpos, d.xmat, d.xipos, d.cvel,
             d.subtree_com, self.rootid, d.xfrc_applied, d.M, block.index, block.rows, block.cols,
             d.qpos, d.qfrc_applied, self.axial, h.slide_qpos, h.slide_dofs, h.top_links,
@@ -205,6 +216,15 @@ class LiftLoads:
         d.qvel[:] = velocity
         d.xfrc_applied[:] = 0.0
         mujoco.mj_forward(m, d)
+
+    def see_jets(self, sources: np.ndarray) -> None:
+        """From now on the jets ``sources`` (J, SOURCE_WIDTH; seamujoco.environment
+        ._jets_kernel) on the flow at every point of the payload, the wire and the hook: the
+        array itself, which its publisher updates in place."""
+        self.jets = sources
+        args = self.kernel_arguments
+        self.kernel_arguments = (*args[:_JETS_ARGUMENT], sources, *args[_JETS_ARGUMENT + 1:])
+        self.stage = _step_kernel.Lift(self.kernel_record, self.payout_state, self.kernel_arguments)
 
     def set_flow(self, current, wind) -> None:
         """From now on a uniform current and wind (world x, y components, m/s) in place of
