@@ -21,10 +21,10 @@ from seamujoco.control.dp import (
     TAU_DELIVERED,
     DPController,
 )
-from seamujoco.conventions import rng_for
+from seamujoco.conventions import rng_for, rotation_ned
 from seamujoco.hydro.rao import low_frequency_model
-from seamujoco.plant.plant import Plant
 from seamujoco.plant.lift_loads import current_table
+from seamujoco.plant.plant import Plant
 from seamujoco.plant.thrusters import (
     AXIAL_INFLOW,
     DELIVERED,
@@ -35,6 +35,8 @@ from seamujoco.plant.thrusters import (
     ThrusterPlant,
     direct_body_load,
 )
+
+WARM_START_PASSES = 12  # of the warm start with losses: leaves < 1e-6 of the loss
 
 
 def thruster_layout(vessel) -> list[Thruster]:
@@ -81,13 +83,6 @@ class DPSimulation:
         self.rng = rng_for(seed, "sensors")
         self._noise, self._noise_next = np.zeros((0, 3)), 0  # standard normal, drawn ahead
         self._direct = np.zeros(3)
-        if dp.warm_start and dp.mode != "off":
-            start = self.controller.warm_start(self.steady_load_ned())
-            if self.thrusters is not None:
-                self.thrusters.command = start.copy()
-                self.thrusters.force[:] = start
-            else:
-                self._direct = start
         self.jets = None  # level 4: the thrusters' jets and losses
         if dp.jets:
             h = sim.handles
@@ -97,10 +92,36 @@ class DPSimulation:
                 current_table(sim.env))
             if sim.lift is not None:
                 sim.lift.see_jets(self.jets.sources)
+        if dp.warm_start and dp.mode != "off":
+            load = self.steady_load_ned()
+            start = self.controller.warm_start(load)
+            if self.jets is not None:
+                start = self._warm_start_with_losses(load, start)
+            if self.thrusters is not None:
+                self.thrusters.command = start.copy()
+                self.thrusters.force[:] = start
+            else:
+                self._direct = start
         self.measurements: list[np.ndarray] = []
         self.times: list[float] = []
         self.actual_forces: list[np.ndarray] = []
         self.jet_states: list[np.ndarray] = []
+
+    def _warm_start_with_losses(self, load: np.ndarray, start: np.ndarray) -> np.ndarray:
+        """The warm start with level 4: the steady state in which the thrust delivered after
+        the losses balances the steady load (NED), found by raising the controller's tau by
+        what the losses take until it does (a fixed point: each pass leaves the loss's share
+        of the error, some 0.1-0.3); the observer's bias then holds the load and the losses
+        together, as the running loop's estimate comes to. Returns the thrust forces."""
+        rot = rotation_ned(self.controller.eta0[2])
+        needed = -rot.T @ load
+        tau = needed.copy()
+        for _ in range(WARM_START_PASSES):
+            self.thrusters.force[:] = start
+            self.jets.update(self.sim.data.time)
+            tau = tau + needed - self.controller.allocator.b @ self.delivered_forces()
+            start = self.controller.warm_start(-rot @ tau)
+        return start
 
     def steady_load_ned(self) -> np.ndarray:
         """The steady environmental load on the hull at its pose now, NED (N, N, N m)."""
