@@ -436,6 +436,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
               f"{stats['slack_events']}, max slamming {stats['max_slamming_force_N'] / 1e3:.1f} kN")
         print(f"  statistics from t = {stats['statistics_from_s']:.1f} s "
               f"({stats['statistics_from']})")
+    loss = stats.get("thrust_loss")
+    if loss:
+        print(f"  thrust lost to the jets and the surface (level 4): mean "
+              f"{100 * loss['mean']:.1f} %, worst {100 * loss['worst']:.1f} % "
+              f"({loss['worst_thruster']})")
     ahc = s.get("heave_compensation") or {}
     if ahc.get("saturated_s", 0.0) > 0:
         print(f"  heave compensation held back by the winch's speed or acceleration limit for "

@@ -27,7 +27,6 @@ from seamujoco.plant.lift_loads import current_table
 from seamujoco.plant.plant import Plant
 from seamujoco.plant.thrusters import (
     AXIAL_INFLOW,
-    DELIVERED,
     INFLOW_FACTOR,
     OPEN_WATER,
     SUBMERGENCE_FACTOR,
@@ -207,8 +206,11 @@ class DPSimulation:
 
     def history(self) -> dict[str, np.ndarray]:
         """Per control step: time, measured eta, set-point, eta_d (reference), eta_hat, nu_hat,
-        bias, tau commanded, tau allocated and tau the thrusters actually gave (their lag), the
-        allocated force components, and each thruster's thrust and angle (NED / body FRD)."""
+        bias, tau commanded, tau allocated and tau the thrusters actually gave (their lag and
+        level 4's losses), the allocated force components, and each thruster's commanded thrust
+        and angle and its delivered thrust (NED / body FRD; a tunnel's thrust signed, to
+        starboard); with jets also each thruster's open-water thrust, its two loss factors and
+        the axial inflow at its disc."""
         rows = self.controller.rows
         table = np.array(rows) if rows else np.zeros((0, FORCES))
         part = lambda start: table[:, start:start + 3]  # noqa: E731
@@ -218,12 +220,13 @@ class DPSimulation:
         if alloc is not None and rows:
             actual = np.array(self.actual_forces)
             commands = np.array([alloc.thruster_commands(f) for f in forces])
+            delivered = np.array([alloc.thruster_commands(f) for f in actual])[:, :, 0]
             extra = {"tau_actual": actual @ alloc.b.T,
-                     "thrust_N": commands[:, :, 0], "thrust_angle_rad": commands[:, :, 1]}
+                     "thrust_N": commands[:, :, 0], "thrust_angle_rad": commands[:, :, 1],
+                     "thrust_delivered_N": delivered}
             if self.jets is not None:
                 jets = np.array(self.jet_states)
                 extra.update({"thrust_open_water_N": jets[:, :, OPEN_WATER],
-                              "thrust_delivered_N": jets[:, :, DELIVERED],
                               "inflow_factor": jets[:, :, INFLOW_FACTOR],
                               "submergence_factor": jets[:, :, SUBMERGENCE_FACTOR],
                               "axial_inflow_m_s": jets[:, :, AXIAL_INFLOW]})

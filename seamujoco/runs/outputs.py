@@ -170,6 +170,16 @@ class Recorder:
                 "heading_estimated_deg": np.degrees(hat[:, 2]),
                 "surge_force_command_N": tau[:, 0], "sway_force_command_N": tau[:, 1],
                 "yaw_moment_command_N_m": tau[:, 2]}
+            if "thrust_N" in h:  # per thruster (a tunnel's thrust signed, to starboard)
+                unity = np.ones(int(keep.sum()))
+                for i, name in enumerate(t.name for t in dp.sim.vessel.settings.thrusters):
+                    out["dp"].update({
+                        f"{name}_thrust_commanded_N": h["thrust_N"][keep, i],
+                        f"{name}_thrust_delivered_N": h["thrust_delivered_N"][keep, i],
+                        f"{name}_inflow_factor": h["inflow_factor"][keep, i]
+                        if "inflow_factor" in h else unity,
+                        f"{name}_submergence_factor": h["submergence_factor"][keep, i]
+                        if "submergence_factor" in h else unity})
         return out
 
     def replay(self) -> dict[str, np.ndarray]:
@@ -213,6 +223,10 @@ def summary(sc, env, status, failure, tables, extremes, declarations, *, simulat
         stats["lift_off_daf"] = (extremes.lift_off_tension / static_tension
                                  if extremes.lift_off is not None else None)
     stats["crane_tip_heave_std"] = _tip_heave_std(tables.get("crane", {}), statistics_from[0])
+    if sc.dp.jets:
+        stats["thrust_loss"] = thrust_loss(tables.get("dp", {}),
+                                           [t.name for t in sc.vessel.thrusters],
+                                           statistics_from[0])
     level = min(dec.level for dec in declarations)
     return {
         "status": status, "failure": failure, "title": sc.title, "seed": sc.seed,
@@ -229,6 +243,24 @@ def summary(sc, env, status, failure, tables, extremes, declarations, *, simulat
         "events": events,
         "warnings": list(warnings),
     }
+
+
+def thrust_loss(dp: dict, names: list[str], start: float) -> dict | None:
+    """Level 4's thrust loss from ``start`` (s) on, per thruster and over all: the fraction
+    1 - inflow factor x submergence factor of the open-water thrust that the environment
+    takes, its mean over the control instants and its worst; None without rows."""
+    if not names or f"{names[0]}_inflow_factor" not in dp:
+        return None
+    keep = np.asarray(dp["time_s"], float) >= start - 1e-9
+    if not keep.any():
+        return None
+    loss = {n: 1.0 - (np.asarray(dp[f"{n}_inflow_factor"])[keep]
+                      * np.asarray(dp[f"{n}_submergence_factor"])[keep]) for n in names}
+    every = np.concatenate(list(loss.values()))
+    return {"mean": float(every.mean()), "worst": float(every.max()),
+            "worst_thruster": max(loss, key=lambda n: loss[n].max()),
+            "per_thruster": {n: {"mean": float(v.mean()), "worst": float(v.max())}
+                             for n, v in loss.items()}}
 
 
 def _tip_heave_std(crane: dict, start: float) -> dict | None:

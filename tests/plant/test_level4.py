@@ -158,10 +158,11 @@ def test_with_jets_the_dp_holds_station_with_more_thrust(station_keeping):
         assert np.hypot(h["eta_measured"][:, 0], h["eta_measured"][:, 1]).max() < 0.05
     np.testing.assert_allclose(on["tau_actual"].mean(axis=0), off["tau_actual"].mean(axis=0),
                                rtol=5e-3)
-    assert on["thrust_N"].sum(axis=1).mean() > 1.1 * off["thrust_N"].sum(axis=1).mean()
+    assert (np.abs(on["thrust_N"]).sum(axis=1).mean()
+            > 1.1 * np.abs(off["thrust_N"]).sum(axis=1).mean())
     assert np.all(on["inflow_factor"] < 1.0) and np.all(on["submergence_factor"] == 1.0)
-    np.testing.assert_allclose(on["thrust_delivered_N"],
-                               on["thrust_open_water_N"] * on["inflow_factor"], rtol=1e-12)
+    np.testing.assert_allclose(np.abs(on["thrust_delivered_N"]),
+                               on["thrust_open_water_N"] * on["inflow_factor"], rtol=1e-9)
 
 
 def test_a_thrusters_inflow_is_the_current_along_its_jet(station_keeping):
