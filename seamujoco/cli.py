@@ -526,7 +526,7 @@ def _cmd_fmu(args: argparse.Namespace) -> int:
         return 0
     if args.fmu_command == "environment":
         path = build.environment_fmu(scenario, Path(args.out), points=args.points,
-                                     components=args.components, fmi=args.fmi)
+                                     components=args.components, fmi=args.fmi, jets=args.jets)
         if args.fmi == 3:
             print(f"written {path} (FMI 3.0, array ports)")
             return 0
@@ -664,6 +664,9 @@ def build_parser() -> argparse.ArgumentParser:
         one.add_argument("--out", required=True, help="the .fmu file to write")
         if name == "environment":
             one.add_argument("--points", type=int, default=1, help="query points (default 1)")
+            one.add_argument("--jets", type=int, default=0,
+                             help="level-4 jet slots: jet_<j>.* inputs a propulsor model "
+                             "publishes its jet on, superimposed on the current sent (default 0)")
             one.add_argument("--fmi", type=int, choices=(2, 3), default=2,
                              help="FMI version: 2 (scalar ports, OSP variable groups; the "
                              "default) or 3 (array ports)")

@@ -229,9 +229,9 @@ def _scenario_text(sc) -> str:
 
 
 def environment_fmu(sc, out: Path, points: int = 1, components: int | None = None,
-                    env=None, fmi: int = 2) -> Path:
+                    env=None, fmi: int = 2, jets: int = 0) -> Path:
     """The environment FMU of a scenario for FMI ``fmi`` (2 or 3) (``env``: its
-    realisation, when already made)."""
+    realisation, when already made), with ``jets`` level-4 jet slots (FMI 2)."""
     from seamujoco.environment import Environment
 
     if points < 1 or points > 1000:
@@ -244,7 +244,11 @@ def environment_fmu(sc, out: Path, points: int = 1, components: int | None = Non
                          f"{len(env.waves)} components the scenario realises")
     if fmi not in (2, 3):
         raise InputError(f"--fmi {fmi}: must be 2 or 3")
-    return build_fmu("environment", out, {"points": points, "components": count},
+    if not 0 <= jets <= 100:
+        raise InputError(f"--jets = {jets}: must be between 0 and 100")
+    if jets and fmi != 2:
+        raise InputError(f"--jets = {jets}: jet slots are on the FMI 2 environment (--fmi 2)")
+    return build_fmu("environment", out, {"points": points, "components": count, "jets": jets},
                      {"environment.json": env.to_json()}, fmi)
 
 
@@ -255,6 +259,7 @@ def _consumer_config(sc, components: int) -> dict:
     wind = sc.vessel.wind
     freeboard = v.geometry.depth - v.geometry.draft
     return {"components": components, "stretching": sc.sea.stretching,
+            "jets": len(sc.vessel.thrusters) if sc.dp.jets else 0,
             "draft": v.geometry.draft,
             "wind_height": wind.height_m if wind.height_m is not None else 0.5 * freeboard}
 
@@ -322,7 +327,9 @@ def system(sc, folder: Path, step: float = 0.01, ssp: bool = False) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     env = Environment.realise(sc)
     count = len(env.waves)
-    environment_fmu(sc, folder / "environment.fmu", points=len(SYSTEM_POINTS), env=env)
+    jets = len(sc.vessel.thrusters) if sc.dp.jets else 0  # level 4: the vessel's thrusters
+    environment_fmu(sc, folder / "environment.fmu", points=len(SYSTEM_POINTS), env=env,
+                    jets=jets)
     for kind in ("vessel", "lift"):
         consumer_fmu(kind, sc, folder / f"{kind}.fmu", count)
     connections = environment_connections("environment", "vessel", count,
@@ -335,6 +342,10 @@ def system(sc, folder: Path, step: float = 0.01, ssp: bool = False) -> Path:
 
     connections += [("vessel", n, "lift", n) for n in MOTION]
     connections += [("lift", n, "vessel", n) for n in CRANE_LOAD]
+    connections += [("vessel", n, "environment", n) for n in ports.jet_names(jets)]
+    if jets:
+        connections += [("environment", n, model, n) for model in ("vessel", "lift")
+                        for n in ("jet_count", ports.JET_SPREADING[0])]
     simulators = {"environment": "environment.fmu", "vessel": "vessel.fmu",
                   "lift": "lift.fmu"}
     write_structure(folder / "OspSystemStructure.xml", simulators, connections, step)

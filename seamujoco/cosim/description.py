@@ -91,7 +91,8 @@ def _groups(slave) -> dict[str, list[str]]:
     environment and its consumers, so that a VariableGroupConnection pairs them member by
     member: the constants, ``wave_count``, the wave components (one group each, inside
     "waves"), each query point's position and flow apart (and the environment's elevation
-    there), and the vessel's motion, the crane load and the lift's channels."""
+    there), the vessel's motion, the crane load and the lift's channels, each jet's source
+    (level 4) and the jet law (jet_count, jet_spreading)."""
     names = [v.name for v in slave.vars.values()]
     present = set(names)
     groups: dict[str, list[str]] = {}
@@ -109,8 +110,12 @@ def _groups(slave) -> dict[str, list[str]]:
             groups[f"{head}.flow"] = [f"{head}.{f}" for f in FLOW_FIELDS]
             if f"{head}.elevation" in present:
                 groups[f"{head}.elevation"] = [f"{head}.elevation"]
-        elif head in ("vessel", "crane_load", "crane_base", "payload", "crane_tip", "dp"):
+        elif head in ("vessel", "crane_load", "crane_base", "payload", "crane_tip", "dp") \
+                or head.startswith("jet_"):
             groups[head] = [n for n in names if n.split(".")[0] == head]
+    law = [n for n in ("jet_count", ports.JET_SPREADING[0]) if n in present]
+    if law:
+        groups["jet_law"] = law
     return groups
 
 
@@ -122,14 +127,18 @@ def _is_wave(group: str) -> bool:
 def output_dependencies(slave) -> dict[str, list[str]]:
     """The inputs each output depends on directly within a communication point (FMI 2's
     ModelStructure dependencies): the environment's flow and elevation at a query point on
-    that point's position; every other output on the model's state alone (computed at the
-    end of a step), so none."""
+    that point's position, its flow also on every jet source (level 4); every other output
+    on the model's state alone (computed at the end of a step), so none."""
     names = [v.name for v in slave.vars.values()]
+    inputs = {v.name for v in slave.vars.values() if v.causality.name == "input"}
+    jets = [n for n in names if n.startswith("jet_") and "." in n and n in inputs]
     out: dict[str, list[str]] = {}
     for name in names:
         head, _, field = name.partition(".")
         if head.startswith("point_") and field in (*FLOW_FIELDS, "elevation"):
-            out[name] = [f"{head}.{a}" for a in ports.AXES]
+            # the current there carries the jets (level 4) as they are set now
+            out[name] = [f"{head}.{a}" for a in ports.AXES] + (jets if field in FLOW_FIELDS
+                                                                else [])
     return out
 
 

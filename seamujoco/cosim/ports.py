@@ -13,7 +13,13 @@ The environment's interface (paper §2-3, Table 1):
   ``wave_<k>.amplitude`` (m), ``.omega`` (rad/s), ``.wavenumber`` (rad/m), ``.direction``
   (rad, travelling towards, anticlockwise from +x) and ``.phase`` (rad, eps in
   zeta = sum a sin(omega t - k.x - eps), paper eq. 2);
-* ``fingerprint``: SHA-256 of the content sent on the level 0 and level 3 ports
+* level 4 (issue 33; an environment built with jet slots): for j = 1..J the inputs
+  ``jet_<j>.x|y|z`` (m, the disc's centre), ``.axis_x|y|z`` (the unit vector the water is
+  thrown along), ``.diameter`` (m) and ``.efflux`` (m/s, 0: no jet), which a propulsor model
+  publishes; the environment superimposes every jet's velocity on the current it sends at the
+  query points (seamujoco.environment.jets), and sends the jet law's ``jet_count`` and
+  ``jet_spreading`` (part of the port fingerprint);
+* ``fingerprint``: SHA-256 of the content sent on the level 0, 3 and 4 ports
   (:func:`port_fingerprint`), which every consumer recomputes from what it received;
   ``environment_fingerprint``: that of the whole realisation (as ``seamujoco run`` records).
 
@@ -50,6 +56,15 @@ POINT_OUTPUTS = (("current_x", "m/s", "current velocity, x"),
                  ("wind_z", "m/s", "wind velocity, z"),
                  ("elevation", "m", "surface elevation above the point"))
 AXES = ("x", "y", "z")
+JET_FIELDS = (("x", "m", "disc centre, world x"), ("y", "m", "disc centre, world y"),
+              ("z", "m", "disc centre, world z"),
+              ("axis_x", "1", "direction the water is thrown, world x"),
+              ("axis_y", "1", "direction the water is thrown, world y"),
+              ("axis_z", "1", "direction the water is thrown, world z"),
+              ("diameter", "m", "disc diameter"),
+              ("efflux", "m/s", "efflux velocity of the contracted slipstream (0: no jet)"))
+JET_SPREADING = ("jet_spreading", "1", "half-width spreading rate of the round jets "
+                 "superimposed on the current (level 4)")
 # the lift FMU's outputs: name, unit, description (seamujoco.cosim.split.DrivenLift.outputs
 # gives them in this order)
 LIFT_OUTPUTS = (("wire_tension", "N", "wire tension at the crane tip"),
@@ -96,48 +111,70 @@ def point_name(p: int, field: str) -> str:
     return f"point_{p}.{field}"
 
 
+def jet_name(j: int, field: str) -> str:
+    return f"jet_{j}.{field}"
+
+
+def jet_names(count: int) -> tuple[str, ...]:
+    """The level-4 source ports of ``count`` jets, jet by jet in JET_FIELDS order (the rows
+    of seamujoco.environment._jets_kernel's source table)."""
+    return tuple(jet_name(j, f) for j in range(1, count + 1) for f, _u, _t in JET_FIELDS)
+
+
 def port_content(constants, water_depth: float, amplitude, omega, wavenumber, direction,
-                 phase, build_up: float = 0.0) -> dict:
-    """What the level 0 and level 3 ports carry: constants (4,), depth, the K components'
-    arrays (K,), and the build-up ramp where there is one."""
+                 phase, build_up: float = 0.0, jets: tuple[int, float] = (0, 0.0)) -> dict:
+    """What the level 0, 3 and 4 ports carry: constants (4,), depth, the K components'
+    arrays (K,), the build-up ramp where there is one, and where there are jet slots their
+    count and the jets' spreading rate (``jets``)."""
     def listed(values):
         return np.asarray(values, float).ravel().tolist()
 
     ramp = {"build_up": float(build_up)} if build_up > 0 else {}
-    return {"constants": listed(constants), "water_depth": float(water_depth), **ramp,
+    level4 = {"jets": {"count": int(jets[0]), "spreading": float(jets[1])}} if jets[0] else {}
+    return {"constants": listed(constants), "water_depth": float(water_depth), **ramp, **level4,
             "waves": {"amplitude": listed(amplitude), "omega": listed(omega),
                       "wavenumber": listed(wavenumber), "direction": listed(direction),
                       "phase": listed(phase)}}
 
 
 def port_fingerprint(constants, water_depth: float, amplitude, omega, wavenumber, direction,
-                     phase, build_up: float = 0.0) -> str:
+                     phase, build_up: float = 0.0, jets: tuple[int, float] = (0, 0.0)) -> str:
     """SHA-256 (hex) of :func:`port_content`, its floats written exactly as the
     environment's own fingerprint writes them: the environment FMU sends it, and every
     consumer computes it from the values it received and used; any difference in a bit of
     a constant or a component changes it."""
     content = port_content(constants, water_depth, amplitude, omega, wavenumber, direction,
-                           phase, build_up)
+                           phase, build_up, jets)
     text = json.dumps(canonical(content), separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def environment_port_fingerprint(env, count: int | None = None) -> str:
-    """:func:`port_fingerprint` of an Environment's first ``count`` components."""
+def environment_port_fingerprint(env, count: int | None = None, jets: int = 0) -> str:
+    """:func:`port_fingerprint` of an Environment's first ``count`` components (and ``jets``
+    jet slots)."""
+    from seamujoco.environment._jets_kernel import SPREADING
+
     c, w = env.constants, env.waves
     k = len(w) if count is None else count
     return port_fingerprint((c.g, c.rho_water, c.rho_air, c.nu_water), env.water_depth,
                             w.amplitude[:k], w.omega[:k], w.wavenumber[:k], w.direction[:k],
-                            w.phase[:k], env.build_up)
+                            w.phase[:k], env.build_up, (jets, SPREADING if jets else 0.0))
 
 
-def point_flow(env, points, t: float) -> np.ndarray:
+def point_flow(env, points, t: float, jets=None) -> np.ndarray:
     """What the environment sends for query points ``points`` (P, 3), m, at time ``t``, s:
     (P, 7) rows of current (3), wind (3), m/s, and the surface elevation above the point, m
-    (the order of POINT_OUTPUTS)."""
-    points = np.asarray(points, float).reshape(-1, 3)
+    (the order of POINT_OUTPUTS); the current with the jets ``jets`` (J, SOURCE_WIDTH;
+    level 4) superimposed."""
+    from seamujoco.environment._jets_kernel import add_jets_kernel
+
+    points = np.ascontiguousarray(np.asarray(points, float).reshape(-1, 3))
     out = np.empty((len(points), 7))
     out[:, 0:3] = env.current_velocity(points)
+    if jets is not None and len(jets):
+        added = np.zeros((3, len(points)))
+        add_jets_kernel(jets, points, len(points), added)
+        out[:, 0:3] += added.T
     out[:, 3:6] = env.wind_velocity(points, t)
     out[:, 6] = np.ravel(env.elevation(points[:, 0], points[:, 1], t))
     return out

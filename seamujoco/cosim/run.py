@@ -19,11 +19,12 @@ from pathlib import Path
 from xml.etree import ElementTree
 
 from seamujoco.cosim import ports
+from seamujoco.environment.environment import SpecLevel
 from seamujoco.errors import InputError, check_memory
 from seamujoco.io.files import naming_failures, preparing_out
 from seamujoco.io.safe_files import check_archive, parse_xml, read_xml_file
 
-_LEVEL_NAMES = {0: "CONSTANTS", 1: "GLOBAL_CURRENT_WIND", 2: "SPATIAL_CURRENT_WIND", 3: "WAVES"}
+_LEVEL_NAMES = {level.value: level.name for level in SpecLevel}
 _ENV_INTERFACE = {c[0] for c in ports.CONSTANTS}
 
 
@@ -209,6 +210,8 @@ def detect_levels(structure: Structure) -> dict:
         raise InputError("no model implements the environment interface (outputs "
                          "g, rho_water, rho_air, nu_water)")
     env = envs[0]
+    # level 4: jets published on the environment's jet_<j> ports by any model
+    jets = any(b == env and vb.startswith("jet_") for _a, _va, b, vb in structure.connections)
     levels: dict[str, int] = {}
     for name in structure.simulators:
         if name == env:
@@ -226,6 +229,8 @@ def detect_levels(structure: Structure) -> dict:
                 point = var.split(".")[0]
                 fed_back = all(f"{point}.{a}" in sent for a in ports.AXES)
                 level = max(level, 2 if fed_back else 1)
+        if level == 3 and jets and any(v.startswith("point_") for v in received):
+            level = 4  # the waves, and the flow at its points with the jets in it
         levels[name] = level
     lowest = min(levels.values()) if levels else 0
     return {"environment": env,

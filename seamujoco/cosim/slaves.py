@@ -223,7 +223,13 @@ class _EnvironmentConsumer(_PortSlave):
             for field, unit, text in ports.WAVE_FIELDS:
                 self._real_port(ports.wave_name(k, field), _IN, unit,
                                 f"received: wave component {k}, {text}", variability=_DISCRETE)
-        # their values (wave_count's reference a zero among them), compared at each step
+        self._jet_slots = int(self.config.get("jets", 0))  # level 4: told the jet law
+        if self._jet_slots:
+            self._integer_port("jet_count", _IN, "received: number of jet slots (level 4)")
+            name, unit, text = ports.JET_SPREADING
+            self._real_port(name, _IN, unit, f"received: {text}", variability=_DISCRETE)
+        # their values (wave_count's and jet_count's references zeros among them), compared
+        # at each step
         self._content = slice(first, len(self.vars))
         for point in flow_points:
             for axis in ports.AXES:
@@ -255,11 +261,18 @@ class _EnvironmentConsumer(_PortSlave):
         return (f"received {', '.join(f'{n} = 0' for n in missing)}: connect the environment's "
                 "constants to this model and set them before its first step")
 
+    def _received_counts(self) -> tuple[int, int]:
+        """The wave and jet counts received (integers: not among the real ports)."""
+        jets = self._integers[self.vr["jet_count"]] if self._jet_slots else 0
+        return self._integers[self.vr["wave_count"]], jets
+
     def _received_content(self) -> tuple:
         k = min(self.components, self._integers[self.vr["wave_count"]])
         fields = {f: self.values(names)[:k] for f, names in self._wave_names.items()}
         constants = self.values(_CONSTANT_NAMES)
-        return constants, self.value("water_depth"), self.value(ports.BUILD_UP[0]), fields
+        jets = self._received_counts()[1]
+        law = (jets, self.value(ports.JET_SPREADING[0]) if jets else 0.0)
+        return constants, self.value("water_depth"), self.value(ports.BUILD_UP[0]), fields, law
 
     def received_environment(self, flow):
         """An Environment of what the ports carry now (constants, depth, components), with a
@@ -271,9 +284,8 @@ class _EnvironmentConsumer(_PortSlave):
         from seamujoco.environment.waves import WaveComponents
         from seamujoco.environment.wind import WindField
 
-        constants, depth, build_up, w = self._received_content()
-        self._received = (self._real[self._content].copy(),
-                          self._integers[self.vr["wave_count"]])
+        constants, depth, build_up, w, jets = self._received_content()
+        self._received = (self._real[self._content].copy(), self._received_counts())
         current, wind = flow
         env = Environment(
             Constants(*constants.tolist()),
@@ -287,13 +299,13 @@ class _EnvironmentConsumer(_PortSlave):
             depth, self.config.get("stretching", "wheeler"), build_up=build_up)
         self._strings[self.vr["environment_fingerprint_used"]] = ports.port_fingerprint(
             constants, depth, w["amplitude"], w["omega"], w["wavenumber"], w["direction"],
-            w["phase"], build_up)
+            w["phase"], build_up, jets)
         return env
 
     def received_changed(self) -> bool:
         """Whether the content received now differs from the content used."""
-        values, count = self._received
-        return not (count == self._integers[self.vr["wave_count"]]
+        values, counts = self._received
+        return not (counts == self._received_counts()
                     and np.array_equal(values, self._real[self._content]))
 
     def check_received(self) -> None:
@@ -409,9 +421,24 @@ class EnvironmentSlave(ports.EnvironmentClock, _PortSlave):
                                   for f, unit, text in ports.POINT_OUTPUTS])
         self._inputs = np.array(self._inputs, dtype=np.int64).reshape(self.points, 3)
         self._outputs = np.array(self._outputs, dtype=np.int64).reshape(self.points, 7)
-        self._string_port("fingerprint", _OUT, "fingerprint of the content on the level 0 "
-                          "and 3 ports (what every consumer must report)")
-        self._strings[self.vr["fingerprint"]] = ports.environment_port_fingerprint(self.env)
+        jets = int(self.config.get("jets", 0))  # level 4: the propulsors' jet slots
+        self._jets = None
+        if jets:
+            from seamujoco.environment._jets_kernel import SPREADING
+
+            self._jets = np.array([self._real_port(ports.jet_name(j, f), _IN, unit,
+                                                   f"jet {j}: {text}")
+                                   for j in range(1, jets + 1)
+                                   for f, unit, text in ports.JET_FIELDS],
+                                  dtype=np.int64).reshape(jets, len(ports.JET_FIELDS))
+            self._integer_port("jet_count", _OUT, "number of jet slots (level 4)", jets)
+            self._integers[self.vr["jet_count"]] = jets
+            name, unit, text = ports.JET_SPREADING
+            self._real_port(name, _OUT, unit, text, SPREADING, _DISCRETE)
+        self._string_port("fingerprint", _OUT, "fingerprint of the content on the level 0, 3 "
+                          "and 4 ports (what every consumer must report)")
+        self._strings[self.vr["fingerprint"]] = ports.environment_port_fingerprint(self.env,
+                                                                                   jets=jets)
         self._string_port("environment_fingerprint", _OUT,
                           "fingerprint of the whole realisation (as seamujoco run records)")
         self._strings[self.vr["environment_fingerprint"]] = self.env.fingerprint()
@@ -420,7 +447,8 @@ class EnvironmentSlave(ports.EnvironmentClock, _PortSlave):
         self.hand_over_ports(sets_leave_gets=True)
 
     def _evaluate(self, t: float) -> None:
-        self._real[self._outputs] = ports.point_flow(self.env, self._real[self._inputs], t)
+        jets = None if self._jets is None else self._real[self._jets]
+        self._real[self._outputs] = ports.point_flow(self.env, self._real[self._inputs], t, jets)
         self.fast_flags[2] = 0.0  # the outputs are those of the points' positions now
 
     @reported
@@ -509,6 +537,14 @@ class VesselSlave(_EnvironmentConsumer):
                                  ("dp.sway_force", "N", "DP command: sway force"),
                                  ("dp.yaw_moment", "N.m", "DP command: yaw moment")):
             self._real_port(name, _OUT, unit, text)
+        sc = _scenario(self.resources)
+        # level 4: the thrusters' jets, published for the environment to superimpose
+        jets = len(sc.vessel.thrusters) if sc.dp.jets else 0
+        self._jet_ports = ports.jet_names(jets)
+        for j in range(1, jets + 1):
+            for field, unit, text in ports.JET_FIELDS:
+                self._real_port(ports.jet_name(j, field), _OUT, unit,
+                                f"thruster {j}'s jet: {text}")
         self.sim = None
         self.time = 0.0
         self._initial_outputs()
@@ -551,6 +587,8 @@ class VesselSlave(_EnvironmentConsumer):
         sim = self.sim
         current, _ = self.flow("hull_current")
         _, wind = self.flow("hull_wind")
+        if self._jet_ports:  # the hull's current load does not see its own jets
+            current = current - self._own_jets_at_hull()
         sim.hull.set_flow(current, wind)
         load = self.values(CRANE_LOAD)
         base = sim.data.site_xpos[self._base]
@@ -558,6 +596,16 @@ class VesselSlave(_EnvironmentConsumer):
         sim.external[:3], sim.external[3:] = load[:3], moment
         self._k = advance_hooked(sim, self.dp, self._k, internal_steps(step_size,
                                                                        self.timestep))
+
+    def _own_jets_at_hull(self) -> np.ndarray:
+        """The velocity (3,) m/s that this vessel's own jets, as last published, add at its
+        hull_current point (what the environment superimposed there)."""
+        from seamujoco.environment._jets_kernel import add_jets_kernel
+
+        added = np.zeros((3, 1))
+        add_jets_kernel(self.dp.jets.sources, self.values(self._point_names[:3])[None, :], 1,
+                        added)
+        return added[:, 0]
 
     def _publish(self) -> None:
         import mujoco
@@ -579,6 +627,8 @@ class VesselSlave(_EnvironmentConsumer):
         # the query points follow the hull at their depth and height
         self.set_values(self._point_names, np.array([(pos[0], pos[1], z) for _x, _y, z in
                                                      self._points.values()]).ravel())
+        if self._jet_ports:
+            self.set_values(self._jet_ports, self.dp.jets.sources.ravel())
         c = self.dp.controller
         if c.records:
             r = c.records[-1]

@@ -41,7 +41,7 @@ class SpecLevel(IntEnum):
     GLOBAL_CURRENT_WIND = 1
     SPATIAL_CURRENT_WIND = 2
     WAVES = 3
-    PROPULSOR_INTERACTION = 4  # not provided here
+    PROPULSOR_INTERACTION = 4  # the propulsors' jets ([dp] jets, issue 33)
 
 
 @dataclass(frozen=True)
