@@ -319,3 +319,79 @@ def plot_drift(db, path: Path, title: str, length: float, sea_omega=None) -> Non
                  f"{chr(10) + title if title else ''}")
     save_figure(fig, path, 100)
     plt.close(fig)
+
+
+def plot_jets(path: Path, view: dict, dp: dict, title: str) -> None:
+    """Level 4 (issue 33): a plan view of the thrusters' jets at the run's last control
+    instant (their axes, and the speed the jets add at the thrusters' mean depth, the hull's
+    waterline box and the payload) beside each thruster's thrust kept (inflow x submerged
+    fraction) over the run. ``view``: time_s, sources (J, SOURCE_WIDTH), names, outline (4, 2)
+    m, payload_xy (2,) m or None, current (3,) m/s at that depth; dp: the dp table."""
+    from seamujoco.environment._jets_kernel import add_jets_kernel
+
+    plt = _pyplot()
+    sources, names = np.asarray(view["sources"], float), view["names"]
+    depth = float(sources[:, 2].mean())
+    outline = np.asarray(view["outline"], float)
+    reach = [outline]
+    for row in sources:  # a jet's first 15 diameters in the view
+        reach.append([row[:2], row[:2] + 15.0 * row[6] * row[3:5]])
+    if view.get("payload_xy") is not None:
+        reach.append([view["payload_xy"]])
+    reach = np.vstack(reach)
+    lo, hi = reach.min(axis=0) - 8.0, reach.max(axis=0) + 8.0
+    x, y = np.linspace(lo[0], hi[0], 320), np.linspace(lo[1], hi[1], 320)
+    gx, gy = np.meshgrid(x, y)
+    points = np.ascontiguousarray(np.column_stack([gx.ravel(), gy.ravel(),
+                                                   np.full(gx.size, depth)]))
+    added = np.zeros((3, len(points)))
+    add_jets_kernel(sources, points, len(points), added)
+    speed = np.hypot(added[0], added[1]).reshape(gx.shape)
+
+    fig, (ax, ax_t) = plt.subplots(1, 2, figsize=(14, 6.2), constrained_layout=True,
+                                   gridspec_kw={"width_ratios": [1.25, 1.0]})
+    mesh = ax.pcolormesh(x, y, speed, cmap="viridis", shading="auto")
+    fig.colorbar(mesh, ax=ax, label=f"speed the jets add at z = {depth:.2f} m [m/s]")
+    ring = np.vstack([outline, outline[:1]])
+    ax.plot(ring[:, 0], ring[:, 1], "w-", lw=1.5, label="hull (waterline box)")
+    kept = {n: dp[f"{n}_inflow_kept_fraction"] * dp[f"{n}_disc_submerged_fraction"]
+            for n in names} if f"{names[0]}_inflow_kept_fraction" in dp else {}
+    for i, (name, row, thrust) in enumerate(zip(names, sources, view["delivered_N"],
+                                                strict=True)):
+        ax.plot(row[0], row[1], "o", color="white", mec="black", ms=7)
+        if row[7] > 0.0:
+            ax.annotate("", xy=row[:2] + 6.0 * row[6] * row[3:5], xytext=row[:2],
+                        arrowprops={"arrowstyle": "->", "color": "white", "lw": 1.5})
+        share = f", keeps {100 * kept[name][-1]:.0f} %" if name in kept else ""
+        # neighbours' labels staggered above and below their discs
+        ax.annotate(f"{name}\n{thrust / 1e3:.1f} kN{share}", row[:2],
+                    xytext=(6, 6 if i % 2 == 0 else -26), textcoords="offset points",
+                    color="white", fontsize=8)
+    if view.get("payload_xy") is not None:
+        ax.plot(*view["payload_xy"], "s", color="tab:red", ms=8, label="payload")
+    current = np.asarray(view["current"], float)
+    if np.hypot(current[0], current[1]) > 0.0:
+        corner = lo + 0.08 * (hi - lo)
+        scale = 0.12 * float(np.max(hi - lo)) / np.hypot(current[0], current[1])
+        ax.annotate("", xy=corner + scale * current[:2], xytext=corner,
+                    arrowprops={"arrowstyle": "->", "color": "orange", "lw": 2})
+        ax.annotate(f"current {np.hypot(current[0], current[1]):.2f} m/s", corner,
+                    xytext=(0, -14), textcoords="offset points", color="orange", fontsize=8)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m] (world)")
+    ax.set_ylabel("y [m] (world)")
+    ax.set_title(f"Jets at t = {view['time_s']:.1f} s (arrows: 6 diameters along each jet; "
+                 "the thrust each delivers)", fontsize=10)
+    ax.legend(loc="upper right", fontsize=8, facecolor="0.35", labelcolor="white")
+    t = dp.get("time_s", np.zeros(0))
+    for name, share in kept.items():
+        ax_t.plot(t, 100.0 * share, lw=1.0, label=name)
+    ax_t.set_xlabel("time [s]")
+    ax_t.set_ylabel("thrust kept: inflow x submerged fraction [%]")
+    ax_t.set_title("Each thruster's thrust kept (level 4)", fontsize=10)
+    ax_t.grid(alpha=0.3)
+    if kept:
+        ax_t.legend(fontsize=8)
+    fig.suptitle(title)
+    save_figure(fig, path, 100)
+    plt.close(fig)

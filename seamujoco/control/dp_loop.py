@@ -22,11 +22,13 @@ from seamujoco.control.dp import (
     DPController,
 )
 from seamujoco.conventions import rng_for, rotation_ned
+from seamujoco.environment import SpecLevel
 from seamujoco.hydro.rao import low_frequency_model
 from seamujoco.plant.lift_loads import current_table
 from seamujoco.plant.plant import Plant
 from seamujoco.plant.thrusters import (
     AXIAL_INFLOW,
+    DELIVERED,
     INFLOW_FACTOR,
     OPEN_WATER,
     SUBMERGENCE_FACTOR,
@@ -91,6 +93,11 @@ class DPSimulation:
                 current_table(sim.env))
             if sim.lift is not None:
                 sim.lift.see_jets(self.jets.sources)
+            # the thrusters are the vessel's: its model now throws jets and loses thrust to them
+            hull = sim.hull
+            hull.declaration = sim.env.declare(hull.name, SpecLevel.PROPULSOR_INTERACTION, (
+                *hull.declaration.loads, "thruster jets into the shared environment",
+                "thrust lost to the inflow at each disc and to its part out of the water"))
         if dp.warm_start and dp.mode != "off":
             load = self.steady_load_ned()
             start = self.controller.warm_start(load)
@@ -174,6 +181,27 @@ class DPSimulation:
             force *= (state[:, INFLOW_FACTOR] * state[:, SUBMERGENCE_FACTOR])[
                 self.thrusters.allocator.owner]
         return force
+
+    def jets_view(self) -> dict | None:
+        """What the jets plot shows of now (seamujoco.plots.plot_jets): the jet sources, each
+        thruster's name and delivered thrust, the hull's waterline box and the payload in
+        plan, the current at the thrusters' mean depth; None without jets."""
+        if self.jets is None:
+            return None
+        sim, geometry = self.sim, self.sim.vessel.geometry
+        half = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * 0.5 * np.array(
+            [geometry.length, geometry.beam])
+        rot, origin = sim.rotation(), sim.position()
+        outline = origin[:2] + half @ rot[:2, :2].T
+        sources = self.jets.sources.copy()
+        depth = float(sources[:, 2].mean())
+        payload = (None if sim.lift is None
+                   else sim.data.xipos[sim.lift.handles.payload][:2].copy())
+        return {"time_s": float(sim.data.time), "sources": sources,
+                "names": [t.name for t in sim.vessel.settings.thrusters],
+                "delivered_N": self.jets.state[:, DELIVERED].copy(), "outline": outline,
+                "payload_xy": payload,
+                "current": sim.env.current_velocity(np.array([[*origin[:2], depth]]))[0]}
 
     # ---- as a step hook of the run (seamujoco.runs.runner._StepLoop) ----------------------
     def before_steps(self, k: int) -> None:

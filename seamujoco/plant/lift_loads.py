@@ -222,6 +222,8 @@ class LiftLoads:
         ._jets_kernel) on the flow at every point of the payload, the wire and the hook: the
         array itself, which its publisher updates in place."""
         self.jets = sources
+        self.declaration = self.env.declare(self.name, SpecLevel.PROPULSOR_INTERACTION, (
+            *self.declaration.loads, "propulsor jets on the payload, the wire and the hook"))
         args = self.kernel_arguments
         self.kernel_arguments = (*args[:_JETS_ARGUMENT], sources, *args[_JETS_ARGUMENT + 1:])
         self.stage = _step_kernel.Lift(self.kernel_record, self.payout_state, self.kernel_arguments)

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from seamujoco.io.files import replacing, write_atomic, write_csv, write_netcdf
-from seamujoco.plots import plot_run, plot_sea
+from seamujoco.plots import plot_jets, plot_run, plot_sea
 
 
 def payload_contact_force(m, d, payload: int, vessel: int = -1) -> tuple[float, float]:
@@ -176,9 +176,11 @@ class Recorder:
                     out["dp"].update({
                         f"{name}_thrust_commanded_N": h["thrust_N"][keep, i],
                         f"{name}_thrust_delivered_N": h["thrust_delivered_N"][keep, i],
-                        f"{name}_inflow_factor": h["inflow_factor"][keep, i]
+                        # level 4's factors: the thrust kept in the disc's inflow, and the
+                        # disc's submerged fraction
+                        f"{name}_inflow_kept_fraction": h["inflow_factor"][keep, i]
                         if "inflow_factor" in h else unity,
-                        f"{name}_submergence_factor": h["submergence_factor"][keep, i]
+                        f"{name}_disc_submerged_fraction": h["submergence_factor"][keep, i]
                         if "submergence_factor" in h else unity})
         return out
 
@@ -249,13 +251,13 @@ def thrust_loss(dp: dict, names: list[str], start: float) -> dict | None:
     """Level 4's thrust loss from ``start`` (s) on, per thruster and over all: the fraction
     1 - inflow factor x submergence factor of the open-water thrust that the environment
     takes, its mean over the control instants and its worst; None without rows."""
-    if not names or f"{names[0]}_inflow_factor" not in dp:
+    if not names or f"{names[0]}_inflow_kept_fraction" not in dp:
         return None
     keep = np.asarray(dp["time_s"], float) >= start - 1e-9
     if not keep.any():
         return None
-    loss = {n: 1.0 - (np.asarray(dp[f"{n}_inflow_factor"])[keep]
-                      * np.asarray(dp[f"{n}_submergence_factor"])[keep]) for n in names}
+    loss = {n: 1.0 - (np.asarray(dp[f"{n}_inflow_kept_fraction"])[keep]
+                      * np.asarray(dp[f"{n}_disc_submerged_fraction"])[keep]) for n in names}
     every = np.concatenate(list(loss.values()))
     return {"mean": float(every.mean()), "worst": float(every.max()),
             "worst_thruster": max(loss, key=lambda n: loss[n].max()),
@@ -307,7 +309,9 @@ def invalidate(out_dir: Path) -> None:
 
 
 def write(out_dir: Path, env, tables, summary_: dict, replay: dict, scenario: dict,
-          plots: bool = True) -> None:
+          plots: bool = True, jets: dict | None = None) -> None:
+    """The run's files into out_dir, summary.json last; ``jets``: level 4's plan view at the
+    end (seamujoco.plots.plot_jets), plotted with the others."""
     write_atomic(out_dir / "scenario.json", json.dumps(scenario, indent=2, default=str) + "\n")
     for name, table in tables.items():
         write_csv(out_dir / f"{name}.csv", table)
@@ -323,4 +327,6 @@ def write(out_dir: Path, env, tables, summary_: dict, replay: dict, scenario: di
         plot_run(out_dir / "plots", tables, summary_.get("title", ""),
                  payload_height=float(size[2]) if size else None)
         plot_sea(env, out_dir / "plots" / "sea.png", summary_.get("title", ""))
+        if jets is not None and tables.get("dp"):
+            plot_jets(out_dir / "plots" / "jets.png", jets, tables["dp"], summary_.get("title", ""))
     write_atomic(out_dir / "summary.json", json.dumps(summary_, indent=2) + "\n")

@@ -538,5 +538,5 @@ def _run(scenario: Scenario, out_dir: Path, force: bool, progress: bool | None,
                               statistics_from=(statistics_start, statistics_reason),
                               warnings=warnings)
     outputs.write(out_dir, env, tables, summary, recorder.replay(), to_input_dict(sc),
-                  plots=sc.output.plots if plots is None else plots)
+                  plots=sc.output.plots if plots is None else plots, jets=dp.jets_view())
     return RunResult(status, out_dir, summary, tables)

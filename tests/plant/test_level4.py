@@ -4,6 +4,7 @@ Morison with the jet's velocity, and the DP holding station with more thrust whe
 are on."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -174,3 +175,30 @@ def test_a_thrusters_inflow_is_the_current_along_its_jet(station_keeping):
     current = env.current_velocity(sources[:, :3])
     along = np.einsum("ij,ij->i", current, sources[:, 3:6])
     np.testing.assert_allclose(publisher.state[:, AXIAL_INFLOW], along, rtol=0.02)
+
+
+def test_a_run_with_jets_writes_the_losses_the_levels_and_the_jets_plot(tmp_path):
+    """The quick lift with jets (scenarios/quick_jets.toml) for 4 s: dp.csv has each
+    thruster's commanded and delivered thrust and both factors; the summary's mean and worst
+    loss are those of dp.csv's factors from the statistics' start; the vessel and the lift
+    declare level 4 (the run's level); plots/jets.png is written."""
+    from seamujoco import load_scenario, run
+
+    sc = load_scenario(Path(__file__).resolve().parents[2] / "scenarios" / "quick_jets.toml")
+    sc = sc.model_copy(update={"duration_s": 4.0})
+    result = run(sc, tmp_path / "run", progress=False)
+    assert result.status == "completed"
+    dp, stats = result.tables["dp"], result.summary["statistics"]
+    names = [t.name for t in sc.vessel.thrusters]
+    keep = dp["time_s"] >= stats["statistics_from_s"] - 1e-9
+    loss = np.concatenate([1.0 - dp[f"{n}_inflow_kept_fraction"][keep]
+                           * dp[f"{n}_disc_submerged_fraction"][keep] for n in names])
+    assert stats["thrust_loss"]["mean"] == pytest.approx(loss.mean(), rel=1e-12)
+    assert stats["thrust_loss"]["worst"] == pytest.approx(loss.max(), rel=1e-12)
+    assert 0.0 < loss.mean() < loss.max() < 1.0
+    for n in names:
+        assert {f"{n}_thrust_commanded_N", f"{n}_thrust_delivered_N"} <= set(dp)
+    levels = {m["name"]: m["level"] for m in result.summary["models"]}
+    assert set(levels.values()) == {4}
+    assert result.summary["cosimulation_level"]["level_name"] == "PROPULSOR_INTERACTION"
+    assert (tmp_path / "run" / "plots" / "jets.png").stat().st_size > 10_000
