@@ -225,6 +225,8 @@ def summary(sc, env, status, failure, tables, extremes, declarations, *, simulat
         stats["lift_off_daf"] = (extremes.lift_off_tension / static_tension
                                  if extremes.lift_off is not None else None)
     stats["crane_tip_heave_std"] = _tip_heave_std(tables.get("crane", {}), statistics_from[0])
+    stats["max_position_offset_m"] = position_offset(tables.get("vessel", {}),
+                                                     tables.get("dp", {}), statistics_from[0])
     if sc.dp.jets:
         stats["thrust_loss"] = thrust_loss(tables.get("dp", {}),
                                            [t.name for t in sc.vessel.thrusters],
@@ -245,6 +247,22 @@ def summary(sc, env, status, failure, tables, extremes, declarations, *, simulat
         "events": events,
         "warnings": list(warnings),
     }
+
+
+def position_offset(vessel: dict, dp: dict, start: float) -> float | None:
+    """The vessel's largest horizontal distance (m) from its DP set point from ``start`` (s)
+    on: its recorded north and east against the set point the DP held at each record (the
+    last control instant's; None without both tables)."""
+    if "north_m" not in vessel or "north_set_m" not in dp or not len(dp["time_s"]):
+        return None
+    t = np.asarray(vessel["time_s"], float)
+    keep = t >= start - 1e-9
+    if not keep.any():
+        return None
+    at = np.clip(np.searchsorted(dp["time_s"], t[keep], side="right") - 1, 0, None)
+    north = np.asarray(vessel["north_m"], float)[keep] - np.asarray(dp["north_set_m"])[at]
+    east = np.asarray(vessel["east_m"], float)[keep] - np.asarray(dp["east_set_m"])[at]
+    return float(np.max(np.hypot(north, east)))
 
 
 def thrust_loss(dp: dict, names: list[str], start: float) -> dict | None:

@@ -34,7 +34,7 @@ from seamujoco.study.spec import Case, StudySettings, load_study
 METRICS = ("max_wire_tension_N", "min_wire_tension_N", "max_sling_tension_N",
            "min_sling_tension_N", "slack_events", "max_snap_load_N", "max_slamming_force_N",
            "dynamic_amplification_factor", "splash_zone_time_s", "landing_velocity_m_s",
-           "max_contact_force_N", "max_hull_contact_force_N")
+           "max_contact_force_N", "max_hull_contact_force_N", "max_position_offset_m")
 
 
 def run_case(scenario_json: str, folder: str) -> dict:
@@ -103,6 +103,8 @@ def case_row(case: Case, summary: dict) -> dict:
     for key in METRICS:
         value = st.get(key)
         row[key] = math.nan if value is None else float(value)
+    loss = st.get("thrust_loss")  # level 4's, with [dp] jets
+    row["mean_thrust_loss"] = math.nan if not loss else float(loss["mean"])
     row["static_sling_tension_N"] = static_sling_tension(case.scenario)
     row["cpu_s"] = summary.get("cpu_s", math.nan)
     row.update(simplified_for(case.scenario, st))
@@ -357,6 +359,10 @@ def group_extremes(spec: StudySettings, cases: list[Case], rows: list[dict]) -> 
                 [m["max_slamming_force_N"] for m in ok])
             g["mpm_max_snap_load_N"] = stats.most_probable_maximum(
                 [m["max_snap_load_N"] for m in ok])
+            offsets = [m["max_position_offset_m"] for m in ok
+                       if not math.isnan(m.get("max_position_offset_m", math.nan))]
+            if offsets:  # the DP's station keeping
+                g["mpm_max_position_offset_m"] = stats.most_probable_maximum(offsets)
             landed = [m for m in ok if not math.isnan(m.get("landing_velocity_m_s", math.nan))]
             g["landed"] = len(landed)
             if landed:  # impact on the seabed or the deck
@@ -403,6 +409,26 @@ def allowable_table(groups: list[dict], axes: list[str]) -> list[dict]:
     return out
 
 
+def capability_table(groups: list[dict], axes: list[str], axis: str | None) -> list[dict]:
+    """The DP capability for every combination of the other axes but the seed (dp.jets, a
+    heading, ...): the largest value of ``axis`` held, it and every smaller one passing
+    (stats.allowable_hs), the largest swept, and whether the limit is the grid's."""
+    if axis is None or axis not in axes:
+        return []
+    others = [k for k in axes if k not in (axis, "seed")]
+    table: dict[tuple, list[dict]] = {}
+    for g in groups:
+        table.setdefault(tuple(g[k] for k in others), []).append(g)
+    out = []
+    for key, members in table.items():
+        values = np.array([m[axis] for m in members], float)
+        held = stats.allowable_hs(values, [bool(m["passes"]) for m in members])
+        out.append({**dict(zip(others, key, strict=True)), "capability_axis": axis,
+                    "largest_held": held, "largest_swept": float(values.max()),
+                    "limit_is_the_grids": float(held == values.max())})
+    return out
+
+
 def write_outputs(spec: StudySettings, cases: list[Case], rows: list[dict], out: Path) -> None:
     axes = list(cases[0].values) if cases else []
     write_csv(out / "cases.csv", _columns(rows))
@@ -412,9 +438,14 @@ def write_outputs(spec: StudySettings, cases: list[Case], rows: list[dict], out:
     allowable = allowable_table(groups, axes)
     if allowable:
         write_csv(out / "allowable.csv", _columns(allowable))
+    capability = capability_table(groups, axes, spec.output.capability_axis)
+    if capability:
+        write_csv(out / "capability.csv", _columns(capability))
     if spec.output.plots and groups:
         heading = math.degrees(cases[0].scenario.vessel.initial_heading_rad) if cases else 0.0
         plot_study(spec, groups, allowable, axes, out, heading)
+        if capability:
+            plot_capability(spec, capability, out)
 
 
 # the metrics a criterion or the heat map can be on: label, unit, scale from SI
@@ -422,7 +453,8 @@ _METRICS = {"dynamic_amplification_factor": ("dynamic amplification factor", "-"
             "max_wire_tension_N": ("maximum wire tension", "kN", 1e-3),
             "min_sling_tension_N": ("minimum sling tension", "kN", 1e-3),
             "max_slamming_force_N": ("maximum slamming force", "kN", 1e-3),
-            "landing_velocity_m_s": ("landing velocity", "m/s", 1.0)}
+            "landing_velocity_m_s": ("landing velocity", "m/s", 1.0),
+            "max_position_offset_m": ("maximum position offset", "m", 1.0)}
 
 
 def _criterion(spec: StudySettings, metric: str, static_sling_tension: float | None
@@ -438,7 +470,8 @@ def _criterion(spec: StudySettings, metric: str, static_sling_tension: float | N
     return {"dynamic_amplification_factor": crit.max_daf,
             "max_wire_tension_N": crit.safe_working_load_N,
             "max_slamming_force_N": crit.max_slamming_N,
-            "landing_velocity_m_s": crit.max_landing_velocity_m_s}.get(metric)
+            "landing_velocity_m_s": crit.max_landing_velocity_m_s,
+            "max_position_offset_m": crit.max_position_offset_m}.get(metric)
 
 
 def _static_sling_tension(groups: list[dict]) -> float | None:
@@ -609,6 +642,8 @@ def _axis_label(key: str, value) -> str:
              "winch.compensation": "compensation {}"}
     if key in named:
         return named[key].format(value)
+    if key == "dp.jets":
+        return f"jets (level 4) {'on' if value else 'off'}"
     return f"{key} {value:g}" if isinstance(value, float | int) else f"{key} {value}"
 
 
@@ -638,4 +673,44 @@ def _plot_criteria(spec: StudySettings, groups: list[dict], axes: list[str], out
     panels[-1, 0].set_xlabel("significant wave height Hs [m]")
     panels[0, 0].set_title(_title(f"{spec.title}: the criteria against Hs"))
     save_figure(fig, out / "criteria.png", 100)
+    plt.close(fig)
+
+
+def plot_capability(spec: StudySettings, capability: list[dict], out: Path) -> None:
+    """capability.png: the DP capability, the largest value of the capability axis held
+    within the criteria, one bar per combination of the other axes (with and without level
+    4), hatched where every value swept passed (the limit is then the grid's, not the
+    vessel's)."""
+    from seamujoco.plots import _pyplot
+
+    plt = _pyplot()
+    axis = spec.output.capability_axis
+    labels, held, grid = [], [], []
+    for row in capability:
+        others = [k for k in row if k not in ("capability_axis", "largest_held",
+                                              "largest_swept", "limit_is_the_grids")]
+        labels.append(", ".join(_axis_label(k, row[k]) for k in others) or "all cases")
+        held.append(row["largest_held"])
+        grid.append(bool(row["limit_is_the_grids"]))
+    fig, ax = plt.subplots(figsize=(max(6.5, 1.6 * len(labels) + 2.5), 4.8),
+                           constrained_layout=True)
+    bars = ax.bar(range(len(held)), held, color=["tab:green" if not g else "0.75"
+                                                for g in grid])
+    for bar, value, at_grid in zip(bars, held, grid, strict=True):
+        if at_grid:
+            bar.set_hatch("//")
+        ax.annotate(f"{value:g}{' (grid)' if at_grid else ''}",
+                    (bar.get_x() + bar.get_width() / 2, value), ha="center", va="bottom")
+    ax.set_xticks(range(len(labels)), labels, rotation=15 if len(labels) > 3 else 0)
+    unit = {"current.speed_m_s": "current speed [m/s]", "sea.hs_m": "Hs [m]",
+            "wind.speed_m_s": "wind speed [m/s]"}[axis]
+    ax.set_ylabel(f"largest {unit} held")
+    limit = spec.criteria.max_position_offset_m
+    within = f"within {limit:g} m of the set point" if limit is not None else "within the criteria"
+    swept = np.unique(np.asarray(spec.sweep.axes.get(axis, []), float))
+    step = f", resolution {np.diff(swept).max():g}" if swept.size > 1 else ""
+    ax.set_title(f"DP capability {within}{chr(10) + spec.title if spec.title else ''}\n"
+                 f"(on the sweep's grid{step}; hatched: every value swept passed)", fontsize=9)
+    ax.grid(alpha=0.3, axis="y")
+    save_figure(fig, out / "capability.png", 100)
     plt.close(fig)

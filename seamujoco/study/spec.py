@@ -78,6 +78,9 @@ class CriteriaSettings(_Settings):
     max_landing_velocity_m_s: Range(0.0, 100.0, above=True) | None = None
     """The payload's most probable speed on touching the seabed or deck; a case group where
     it did not land fails this criterion."""
+    max_position_offset_m: Range(0.0, 1.0e4, above=True) | None = None
+    """The DP's position limit: the most probable largest horizontal distance of the vessel
+    from its set point (summary's max_position_offset_m, from the statistics' start)."""
 
 
 class StudyOutputSettings(_Settings):
@@ -86,6 +89,11 @@ class StudyOutputSettings(_Settings):
                             "landing_velocity_m_s"] = \
         "dynamic_amplification_factor"
     plots: bool = True
+    capability_axis: Literal["current.speed_m_s", "sea.hs_m", "wind.speed_m_s"] | None = None
+    """The DP capability (capability.csv, capability.png): the largest value of this swept
+    axis that every smaller one of the sweep passes (with max_position_offset_m: the largest
+    current, Hs or wind held within the position limit), for each combination of the other
+    axes (dp.jets = [false, true]: with and without level 4)."""
 
 
 class StudySettings(_Settings):
@@ -95,6 +103,13 @@ class StudySettings(_Settings):
     sweep: SweepSettings
     criteria: CriteriaSettings = CriteriaSettings()
     output: StudyOutputSettings = StudyOutputSettings()
+
+    @model_validator(mode="after")
+    def _capability_swept(self) -> StudySettings:
+        axis = self.output.capability_axis
+        if axis is not None and self.sweep.mode == "grid" and axis not in self.sweep.axes:
+            raise ValueError(f"output.capability_axis: {axis!r} is not an axis of the sweep")
+        return self
 
 
 def set_path(data: dict, path: str, value: Any) -> None:

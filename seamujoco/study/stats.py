@@ -34,8 +34,9 @@ def most_probable_minimum(samples) -> float:
 
 
 def allowable_hs(hs_values, passes) -> float:
-    """The largest Hs such that it and every smaller Hs of the sweep pass (0 if the smallest
-    fails): operability is not claimed above a failing sea state even if a higher one passes."""
+    """The largest Hs (or any swept severity: a current speed for the DP's capability) such
+    that it and every smaller value of the sweep pass (0 if the smallest fails): operability
+    is not claimed above a failing sea state even if a higher one passes."""
     order = np.argsort(hs_values)
     allowed = 0.0
     for i in order:

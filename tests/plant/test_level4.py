@@ -202,3 +202,24 @@ def test_a_run_with_jets_writes_the_losses_the_levels_and_the_jets_plot(tmp_path
     assert set(levels.values()) == {4}
     assert result.summary["cosimulation_level"]["level_name"] == "PROPULSOR_INTERACTION"
     assert (tmp_path / "run" / "plots" / "jets.png").stat().st_size > 10_000
+
+
+def test_the_position_offset_is_the_largest_distance_from_the_set_point_held():
+    """summary's max_position_offset_m: the vessel's recorded north and east against the set
+    point the DP held at each record (a step of the set point at 5 s), from the statistics'
+    start: a hand case on a circle of 3 m about the first set point, then 1 m about the
+    second."""
+    from seamujoco.runs.outputs import position_offset
+
+    t = np.linspace(0.0, 10.0, 1001)
+    angle = 2.0 * np.pi * t / 2.5
+    radius = np.where(t < 5.0, 3.0, 1.0)
+    centre_n, centre_e = np.where(t < 5.0, 1.0, 4.0), np.where(t < 5.0, 2.0, -1.0)
+    vessel = {"time_s": t, "north_m": centre_n + radius * np.cos(angle),
+              "east_m": centre_e + radius * np.sin(angle)}
+    td = np.arange(0.0, 10.0, 0.1)
+    dp = {"time_s": td, "north_set_m": np.where(td < 5.0 - 1e-9, 1.0, 4.0),
+          "east_set_m": np.where(td < 5.0 - 1e-9, 2.0, -1.0)}
+    assert position_offset(vessel, dp, 0.0) == pytest.approx(3.0, rel=1e-12)
+    assert position_offset(vessel, dp, 5.0) == pytest.approx(1.0, rel=1e-12)
+    assert position_offset({}, dp, 0.0) is None

@@ -10,6 +10,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -209,6 +210,42 @@ def test_allowable_hs_on_synthetic_case_results():
     assert stats.allowable_hs(np.array([1.0, 2.0]), [False, True]) == 0.0
 
 
+def test_dp_capability_is_the_largest_current_held_within_the_position_limit(tmp_path):
+    """output.capability_axis with criteria.max_position_offset_m (issue 33): per value of the
+    other axis (dp.jets), the largest current whose most probable offset and every smaller
+    current's stay within the limit; a current held above a failing one is not claimed; a
+    group whose every current passed says its limit is the grid's. capability.png drawn."""
+    from seamujoco.study.runner import capability_table, plot_capability
+
+    spec = StudySettings.model_validate({
+        "base": "x.toml", "title": "synthetic",
+        "sweep": {"axes": {"current.speed_m_s": [1.0, 1.5, 2.0], "dp.jets": [False, True]}},
+        "criteria": {"slack_fraction": 0.0, "max_position_offset_m": 2.0},
+        "output": {"capability_axis": "current.speed_m_s"}})
+    offsets = {(1.0, False): 0.5, (1.5, False): 1.0, (2.0, False): 1.9,   # all held
+               (1.0, True): 0.6, (1.5, True): 2.5, (2.0, True): 1.5}      # lost at 1.5
+    rows = [{"current.speed_m_s": u, "dp.jets": jets, "seed": seed, "status": "completed",
+             "max_position_offset_m": offset, "max_wire_tension_N": 1.0,
+             "min_sling_tension_N": 1.0, "static_sling_tension_N": 1.0,
+             "dynamic_amplification_factor": 1.0, "max_slamming_force_N": 0.0,
+             "max_snap_load_N": 0.0}
+            for (u, jets), offset in offsets.items() for seed in (1, 2)]
+
+    axes = ["current.speed_m_s", "dp.jets", "seed"]
+    groups = group_extremes(spec, [SimpleNamespace(values=dict.fromkeys(axes, 0))], rows)
+    capability = {row["dp.jets"]: row for row in capability_table(groups, axes,
+                                                                   "current.speed_m_s")}
+    assert capability[False]["largest_held"] == 2.0
+    assert capability[False]["limit_is_the_grids"] == 1.0
+    assert capability[True]["largest_held"] == 1.0
+    assert capability[True]["limit_is_the_grids"] == 0.0
+    plot_capability(spec, list(capability.values()), tmp_path)
+    assert (tmp_path / "capability.png").stat().st_size > 10_000
+    with pytest.raises(ValueError, match="capability_axis"):
+        StudySettings.model_validate({"base": "x.toml", "sweep": {"axes": {"sea.hs_m": [1.0]}},
+                                      "output": {"capability_axis": "current.speed_m_s"}})
+
+
 def test_no_hull_contact_fails_a_group_where_any_seed_touched_the_hull():
     """criteria.no_hull_contact (issue 31): a group with one seed's payload against the hull
     (max_hull_contact_force_N > 0) fails; without the criterion it passes; the count of
@@ -270,7 +307,8 @@ def test_a_landing_speed_limit_gives_the_allowable_hs_of_each_compensation_mode(
 
 
 @pytest.mark.parametrize("name", ["study_quick.toml", "study_splash_zone.toml",
-                                  "study_landing.toml", "study_ahc.toml"])
+                                  "study_landing.toml", "study_ahc.toml",
+                                  "study_dp_capability.toml"])
 def test_ready_studies_load_and_every_case_validates(name):
     from seamujoco.study.spec import load_study
 
