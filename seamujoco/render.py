@@ -36,6 +36,9 @@ HULL = (0.72, 0.74, 0.77, 1.0)  # marine grey
 CRANE = (0.98, 0.76, 0.05, 1.0)  # safety yellow
 HOOK = (0.25, 0.25, 0.27, 1.0)
 TUGGER = (0.1, 0.75, 0.3, 1.0)  # green: the tugger lines, apart from the orange slings
+JET = (0.85, 0.95, 1.0, 0.35)  # the propulsors' jets: pale, see-through plumes
+JET_DRAWN_SPEED = 0.25  # m/s: a jet is drawn as far as its centreline is this fast
+JET_DRAWN_LENGTH = 60.0  # m: and no further
 WATER = (0.06, 0.34, 0.42)  # open-sea blue-green seen under water near the surface
 WATER_VISIBILITY = 35.0  # m, where an object has faded into the water colour
 DAYLIGHT_E_FOLD = 30.0  # m, depth over which the daylight under water falls by 1/e
@@ -121,6 +124,13 @@ class Scene:
         self.tension = crane["wire_tension_N"]
         # the tugger lines: drawn from their vessel points to their pad-eyes while they pull
         self.tugger_tensions = [payload[f"tugger_{t.name}_tension_N"] for t in sc.tuggers]
+        # level 4: each thruster's jet as the DP recorded it, drawn from its disc
+        self.jets = None
+        if sc.dp.jets:
+            dp = read_csv(run_dir / "dp.csv")
+            self.jets = (dp["time_s"], [(t, dp[f"{t.name}_jet_direction_deg"],
+                                         dp[f"{t.name}_jet_efflux_m_s"])
+                                        for t in sc.vessel.thrusters])
         # the inset graph: tension and depth over the rendered window
         start = self.record_times[0] if options.start is None else options.start
         end = self.record_times[-1] if options.end is None else options.end
@@ -181,6 +191,7 @@ class Scene:
             raise InputError(f"render: {run_dir}: replay.npz holds poses of {self.qpos.shape[1]} "
                              f"numbers, the scenario's model has {self.model.nq}")
         self.vessel_body = sim.handles.body
+        self.vessel_draft = sim.vessel.geometry.draft
         self.overview_distance = max(36.0, sim.vessel.geometry.length)
         self.line_radius = 0.04 * self.overview_distance / 36.0  # a tugger line's, drawn
         m = self.model
@@ -356,6 +367,7 @@ class Scene:
         self.mujoco.mjr_uploadMesh(self.model, self.renderer._mjr_context, mesh)
         self.renderer.update_scene(self.data, self.camera)
         self._draw_tuggers(t)
+        self._draw_jets(t)
         image = self.renderer.render()
         return inset(overlay(image, self._caption(t, wet)), *self.inset_series, t)
 
@@ -376,6 +388,41 @@ class Scene:
                                 np.zeros(9), np.array(TUGGER, np.float32))
             mujoco.mjv_connector(geom, mujoco.mjtGeom.mjGEOM_CAPSULE, self.line_radius, start,
                                  end)
+            scene.ngeom += 1
+
+    def _draw_jets(self, t: float) -> None:
+        """Each thruster's jet at the DP's last control instant before t (dp.csv) as a pale
+        plume from its disc along the jet: an ellipsoid as long as the jet runs until its
+        centreline slows to JET_DRAWN_SPEED (at most JET_DRAWN_LENGTH), as wide as its
+        half-width half-way (seamujoco.environment.jets), and no higher than the calm
+        surface."""
+        if self.jets is None:
+            return
+        from seamujoco.environment._jets_kernel import DECAY, SPREADING
+
+        mujoco, d, scene = self.mujoco, self.data, self.renderer.scene
+        times, thrusters = self.jets
+        i = max(int(np.searchsorted(times, t + 1e-9)) - 1, 0)
+        rot, origin = d.xmat[self.vessel_body].reshape(3, 3), d.xpos[self.vessel_body]
+        draft = self.vessel_draft
+        for thruster, direction, efflux in thrusters:
+            u0, d0 = efflux[i], thruster.disc_diameter() / math.sqrt(2.0)
+            reach = min(DECAY * u0 * d0 / JET_DRAWN_SPEED - DECAY * d0, JET_DRAWN_LENGTH)
+            if not reach > 0.0 or scene.ngeom >= scene.maxgeom:
+                continue
+            lever = (thruster.x_m, thruster.y_m,
+                     thruster.z_m if thruster.z_m is not None else -draft)
+            disc = origin + rot @ np.asarray(lever, float)
+            heading = math.radians(direction[i])
+            axis = np.array([math.cos(heading), math.sin(heading), 0.0])
+            side = np.array([-axis[1], axis[0], 0.0])
+            frame = np.column_stack([side, np.cross(axis, side), axis])  # z along the jet
+            # its half-width at mid-length (the ellipsoid's widest), kept under the surface
+            width = min(SPREADING * (0.5 * reach + DECAY * d0), max(-disc[2], 0.1))
+            geom = scene.geoms[scene.ngeom]
+            mujoco.mjv_initGeom(geom, mujoco.mjtGeom.mjGEOM_ELLIPSOID,
+                                np.array([width, width, 0.5 * reach]), disc + 0.5 * reach * axis,
+                                frame.ravel(), np.array(JET, np.float32))
             scene.ngeom += 1
 
     def _caption(self, t: float, wet: bool) -> str:

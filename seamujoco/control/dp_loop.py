@@ -112,6 +112,7 @@ class DPSimulation:
         self.times: list[float] = []
         self.actual_forces: list[np.ndarray] = []
         self.jet_states: list[np.ndarray] = []
+        self.jet_sources: list[np.ndarray] = []
 
     def _warm_start_with_losses(self, load: np.ndarray, start: np.ndarray) -> np.ndarray:
         """The warm start with level 4: the steady state in which the thrust delivered after
@@ -164,6 +165,7 @@ class DPSimulation:
             if self.jets is not None:
                 self.jets.update(sim.data.time)
                 self.jet_states.append(self.jets.state.copy())
+                self.jet_sources.append(self.jets.sources.copy())
             out = self.controller.update(sim.data.time, y)
             if self.thrusters is not None:
                 self.actual_forces.append(self.delivered_forces())
@@ -237,8 +239,9 @@ class DPSimulation:
         bias, tau commanded, tau allocated and tau the thrusters actually gave (their lag and
         level 4's losses), the allocated force components, and each thruster's commanded thrust
         and angle and its delivered thrust (NED / body FRD; a tunnel's thrust signed, to
-        starboard); with jets also each thruster's open-water thrust, its two loss factors and
-        the axial inflow at its disc."""
+        starboard); with jets also each thruster's open-water thrust, its two loss factors, the
+        axial inflow at its disc and its jet's horizontal direction (travelling towards,
+        anticlockwise from +x) and efflux velocity."""
         rows = self.controller.rows
         table = np.array(rows) if rows else np.zeros((0, FORCES))
         part = lambda start: table[:, start:start + 3]  # noqa: E731
@@ -258,6 +261,9 @@ class DPSimulation:
                               "inflow_factor": jets[:, :, INFLOW_FACTOR],
                               "submergence_factor": jets[:, :, SUBMERGENCE_FACTOR],
                               "axial_inflow_m_s": jets[:, :, AXIAL_INFLOW]})
+                sources = np.array(self.jet_sources)
+                extra.update({"jet_direction_rad": np.arctan2(sources[:, :, 4], sources[:, :, 3]),
+                              "jet_efflux_m_s": sources[:, :, 7]})
         return {**extra,
             "time": np.array(self.times),
             "eta_measured": np.array(self.measurements),

@@ -182,6 +182,10 @@ class Recorder:
                         if "inflow_factor" in h else unity,
                         f"{name}_disc_submerged_fraction": h["submergence_factor"][keep, i]
                         if "submergence_factor" in h else unity})
+                    if "jet_efflux_m_s" in h:  # the jet it throws (the render draws it)
+                        out["dp"][f"{name}_jet_direction_deg"] = np.degrees(
+                            h["jet_direction_rad"][keep, i])
+                        out["dp"][f"{name}_jet_efflux_m_s"] = h["jet_efflux_m_s"][keep, i]
         return out
 
     def replay(self) -> dict[str, np.ndarray]:

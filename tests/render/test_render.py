@@ -293,3 +293,45 @@ def test_a_video_cut_short_is_told_from_a_whole_one(run_dir, tmp_path):
     cut = tmp_path / "cut.mp4"
     cut.write_bytes(data[: len(data) // 2])
     assert not _has_index(cut)
+
+
+def test_the_render_draws_each_thrusters_jet_from_its_disc(tmp_path):
+    """With [dp] jets (issue 33) each thruster's jet is drawn: a plume from its disc along the
+    direction dp.csv records, as long as the jet runs until its centreline is 0.25 m/s
+    (u_c = B u_0 d_0 / x', seamujoco.environment.jets); a run without jets draws none."""
+    from seamujoco import load_scenario, run
+    from seamujoco.environment._jets_kernel import DECAY
+    from seamujoco.io.files import read_csv
+    from seamujoco.render import JET_DRAWN_SPEED
+
+    sc = load_scenario(ROOT / "scenarios" / "quick_jets.toml")
+    sc = sc.model_copy(update={"duration_s": 3.0})
+    assert run(sc, tmp_path / "run", progress=False, plots=False).status == "completed"
+    scene = Scene(tmp_path / "run", RenderOptions())
+    try:
+        scene.pose(2.0)
+        scene.renderer.update_scene(scene.data, scene.camera)
+        before = scene.renderer.scene.ngeom
+        scene._draw_jets(2.0)
+        drawn = [scene.renderer.scene.geoms[i] for i in range(before,
+                                                             scene.renderer.scene.ngeom)]
+    finally:
+        scene.close()
+    dp = read_csv(tmp_path / "run" / "dp.csv")
+    row = int(np.searchsorted(dp["time_s"], 2.0 + 1e-9)) - 1
+    assert len(drawn) == len(sc.vessel.thrusters)
+    for geom, thruster in zip(drawn, sc.vessel.thrusters, strict=True):
+        u0, d0 = dp[f"{thruster.name}_jet_efflux_m_s"][row], thruster.disc_diameter() / 2**0.5
+        reach = DECAY * u0 * d0 / JET_DRAWN_SPEED - DECAY * d0
+        assert 2.0 * geom.size[2] == pytest.approx(min(reach, 60.0), rel=1e-6)
+        heading = np.radians(dp[f"{thruster.name}_jet_direction_deg"][row])
+        axis = geom.mat.reshape(3, 3)[:, 2]
+        np.testing.assert_allclose(axis, [np.cos(heading), np.sin(heading), 0.0], atol=1e-6)
+
+
+def test_a_run_without_jets_draws_none(run_dir):
+    scene = Scene(run_dir, RenderOptions())
+    try:
+        assert scene.jets is None
+    finally:
+        scene.close()
