@@ -86,7 +86,6 @@ def direct_body_load(tau_frd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.array([tau_frd[0], -tau_frd[1], 0.0]), np.array([0.0, 0.0, -tau_frd[2]])
 
 
-
 # JetPublisher.state's columns, per thruster
 (OPEN_WATER, INFLOW_FACTOR, SUBMERGENCE_FACTOR, DELIVERED, AXIAL_INFLOW, THRUST_X, THRUST_Y,
  THRUST_Z) = range(8)
@@ -190,7 +189,8 @@ class JetPublisher:
     into the plant's thruster loads (propulsor_kernel, whose docstring gives the model).
 
     thrusters: the plant's ThrusterPlant; diameters (J,) m; env: the shared Environment
-    (constants, current, waves); qpos (7,), qvel (6,): views of the vessel's free joint.
+    (constants, waves); qpos (7,), qvel (6,): views of the vessel's free joint; current: its
+    current profile as the lift kernel tabulates it (seamujoco.plant.lift_loads.current_table).
 
     What it leaves out, stated: the jet's deflection by the current and its interaction with
     the hull (the Coanda effect along the bottom, a tunnel's own walls, a jet hitting its own
@@ -200,7 +200,6 @@ class JetPublisher:
 
     def __init__(self, thrusters: ThrusterPlant, diameters, env, qpos, qvel, current) -> None:
         j = len(thrusters.allocator.thrusters)
-        self.thrusters = thrusters
         self.diameter = np.asarray(diameters, float)
         self.sources = np.zeros((j, SOURCE_WIDTH))
         self.sources[:, 6] = self.diameter
@@ -211,7 +210,6 @@ class JetPublisher:
         self.waves = np.ascontiguousarray(np.vstack(
             [wv.amplitude, wv.omega, wv.kx, wv.ky, wv.wavenumber, wv.phase]))
         self.build_up = BuildUp(self.waves[0], env.build_up)
-        self.current = current
         self.sea = np.zeros((8, j))
         self._arguments = (
             qpos, qvel, np.asarray(thrusters.allocator.owner, np.int64), thrusters.direction,
