@@ -33,6 +33,7 @@ import json
 
 import numpy as np
 
+from seamujoco.environment._jets_kernel import SOURCE_FIELDS, SPREADING, add_jets_kernel
 from seamujoco.environment.environment import canonical
 
 CONSTANTS = (("g", "m/s2", "acceleration of gravity"),
@@ -56,13 +57,12 @@ POINT_OUTPUTS = (("current_x", "m/s", "current velocity, x"),
                  ("wind_z", "m/s", "wind velocity, z"),
                  ("elevation", "m", "surface elevation above the point"))
 AXES = ("x", "y", "z")
-JET_FIELDS = (("x", "m", "disc centre, world x"), ("y", "m", "disc centre, world y"),
-              ("z", "m", "disc centre, world z"),
-              ("axis_x", "1", "direction the water is thrown, world x"),
-              ("axis_y", "1", "direction the water is thrown, world y"),
-              ("axis_z", "1", "direction the water is thrown, world z"),
-              ("diameter", "m", "disc diameter"),
-              ("efflux", "m/s", "efflux velocity of the contracted slipstream (0: no jet)"))
+JET_FIELDS = tuple(zip(SOURCE_FIELDS, ("m", "m", "m", "1", "1", "1", "m", "m/s"), (
+    "disc centre, world x", "disc centre, world y", "disc centre, world z",
+    "direction the water is thrown, world x", "direction the water is thrown, world y",
+    "direction the water is thrown, world z", "disc diameter",
+    "efflux velocity of the contracted slipstream (0: no jet)"), strict=True))
+"""A jet source's ports, in the order of the jet kernel's source rows."""
 JET_SPREADING = ("jet_spreading", "1", "half-width spreading rate of the round jets "
                  "superimposed on the current (level 4)")
 # the lift FMU's outputs: name, unit, description (seamujoco.cosim.split.DrivenLift.outputs
@@ -152,8 +152,6 @@ def port_fingerprint(constants, water_depth: float, amplitude, omega, wavenumber
 def environment_port_fingerprint(env, count: int | None = None, jets: int = 0) -> str:
     """:func:`port_fingerprint` of an Environment's first ``count`` components (and ``jets``
     jet slots)."""
-    from seamujoco.environment._jets_kernel import SPREADING
-
     c, w = env.constants, env.waves
     k = len(w) if count is None else count
     return port_fingerprint((c.g, c.rho_water, c.rho_air, c.nu_water), env.water_depth,
@@ -166,8 +164,6 @@ def point_flow(env, points, t: float, jets=None) -> np.ndarray:
     (P, 7) rows of current (3), wind (3), m/s, and the surface elevation above the point, m
     (the order of POINT_OUTPUTS); the current with the jets ``jets`` (J, SOURCE_WIDTH;
     level 4) superimposed."""
-    from seamujoco.environment._jets_kernel import add_jets_kernel
-
     points = np.ascontiguousarray(np.asarray(points, float).reshape(-1, 3))
     out = np.empty((len(points), 7))
     out[:, 0:3] = env.current_velocity(points)

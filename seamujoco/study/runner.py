@@ -391,42 +391,38 @@ def group_extremes(spec: StudySettings, cases: list[Case], rows: list[dict]) -> 
     return out
 
 
-def allowable_table(groups: list[dict], axes: list[str]) -> list[dict]:
-    """Allowable Hs for every combination of the other axes (Tp, heading, ...)."""
-    hs_key = "sea.hs_m"
-    others = [k for k in axes if k not in (hs_key, "seed")]
-    if hs_key not in axes:
-        return []
-    table: dict[tuple, list[dict]] = {}
-    for g in groups:
-        table.setdefault(tuple(g[k] for k in others), []).append(g)
-    out = []
-    for key, members in table.items():
-        hs = np.array([m[hs_key] for m in members], float)
-        passes = [bool(m["passes"]) for m in members]
-        out.append({**dict(zip(others, key, strict=True)),
-                    "allowable_hs_m": stats.allowable_hs(hs, passes)})
-    return out
-
-
-def capability_table(groups: list[dict], axes: list[str], axis: str | None) -> list[dict]:
-    """The DP capability for every combination of the other axes but the seed (dp.jets, a
-    heading, ...): the largest value of ``axis`` held, it and every smaller one passing
-    (stats.allowable_hs), the largest swept, and whether the limit is the grid's."""
-    if axis is None or axis not in axes:
-        return []
+def _largest_passing(groups: list[dict], axes: list[str], axis: str):
+    """For every combination of the other axes but the seed: their values, the values of
+    ``axis`` swept, and the largest of them that it and every smaller one pass
+    (stats.allowable_hs)."""
     others = [k for k in axes if k not in (axis, "seed")]
     table: dict[tuple, list[dict]] = {}
     for g in groups:
         table.setdefault(tuple(g[k] for k in others), []).append(g)
-    out = []
     for key, members in table.items():
         values = np.array([m[axis] for m in members], float)
-        held = stats.allowable_hs(values, [bool(m["passes"]) for m in members])
-        out.append({**dict(zip(others, key, strict=True)), "capability_axis": axis,
-                    "largest_held": held, "largest_swept": float(values.max()),
-                    "limit_is_the_grids": float(held == values.max())})
-    return out
+        yield (dict(zip(others, key, strict=True)), values,
+               stats.allowable_hs(values, [bool(m["passes"]) for m in members]))
+
+
+def allowable_table(groups: list[dict], axes: list[str]) -> list[dict]:
+    """Allowable Hs for every combination of the other axes (Tp, heading, ...)."""
+    if "sea.hs_m" not in axes:
+        return []
+    return [{**others, "allowable_hs_m": held}
+            for others, _values, held in _largest_passing(groups, axes, "sea.hs_m")]
+
+
+def capability_table(groups: list[dict], axes: list[str], axis: str | None) -> list[dict]:
+    """The DP capability for every combination of the other axes but the seed (dp.jets, a
+    heading, ...): the largest value of ``axis`` held, it and every smaller one passing, the
+    largest swept, and whether the limit is the grid's."""
+    if axis is None or axis not in axes:
+        return []
+    return [{**others, "capability_axis": axis, "largest_held": held,
+             "largest_swept": float(values.max()),
+             "limit_is_the_grids": float(held == values.max())}
+            for others, values, held in _largest_passing(groups, axes, axis)]
 
 
 def write_outputs(spec: StudySettings, cases: list[Case], rows: list[dict], out: Path) -> None:
