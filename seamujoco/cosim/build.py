@@ -406,12 +406,15 @@ def write_ssp(folder: Path, simulators: dict[str, str], connections, duration: f
     return out
 
 
-def system_group_connections() -> list[tuple[str, str, str, str]]:
+def system_group_connections(jets: int = 0) -> list[tuple[str, str, str, str]]:
     """The connections of :func:`system` as OSP VariableGroupConnections (source simulator,
     group, target simulator, group; seamujoco.cosim.description._groups), each group pairing
     its members in order: what a libcosim user writes instead of the hundreds of variable
-    connections."""
-    out = []
+    connections. ``jets``: the vessel's jets (level 4) on as many of the environment's
+    slots, and the jet law to both consumers."""
+    out = [("vessel", f"jet_{j}", "environment", f"jet_{j}") for j in range(1, jets + 1)]
+    if jets:
+        out += [("environment", "jet_law", model, "jet_law") for model in ("vessel", "lift")]
     for model in ("vessel", "lift"):
         out += [("environment", g, model, g) for g in ("constants", "wave_count", "waves")]
         for p, (owner, flow) in SYSTEM_POINTS.items():

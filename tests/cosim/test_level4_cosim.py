@@ -76,3 +76,28 @@ def test_the_system_with_jets_runs_on_the_shared_fingerprint(jets_system, tmp_pa
         Environment.realise(sc), jets=len(sc.vessel.thrusters))
     vessel = read_csv(tmp_path / "run" / "vessel.csv")
     assert all(vessel[f"jet_{j}.efflux"][-1] > 0.0 for j in range(1, 5))
+
+
+def test_the_system_with_jets_runs_by_variable_group_connections_alone(jets_system, tmp_path):
+    """The jets' groups (each jet_<j> from the vessel to the environment, the jet law to the
+    consumers) connect as VariableGroupConnections: the system written with groups alone
+    runs in OSP cosim like the one by variables, the wire tension equal to the bit over
+    0.2 s."""
+    import shutil
+
+    from libcosimpy.CosimExecution import CosimExecution
+    from test_fmu_travel import _wire_tensions
+
+    sc, folder = jets_system
+    copy = tmp_path / "groups"
+    shutil.copytree(folder, copy)
+    grouped = copy / "GroupSystemStructure.xml"
+    build.write_structure(grouped, {"environment": "environment.fmu", "vessel": "vessel.fmu",
+                                    "lift": "lift.fmu"}, [], 0.01,
+                          group_connections=build.system_group_connections(
+                              len(sc.vessel.thrusters)))
+    by_variables = _wire_tensions(CosimExecution.from_osp_config_file(
+        str(copy / "OspSystemStructure.xml")), 20)
+    by_groups = _wire_tensions(CosimExecution.from_osp_config_file(str(grouped)), 20)
+    assert by_variables.min() > 0.0
+    np.testing.assert_array_equal(by_groups, by_variables)
