@@ -290,7 +290,8 @@ class FlowLoadSettings(_Settings):
 class ThrusterSettings(_Settings):
     """A thruster in the vessel frame (x forward, y to port, z up, from the reference point)."""
 
-    name: str
+    name: Annotated[str, Field(min_length=1, max_length=32, pattern=r"^[A-Za-z0-9_]+$")]
+    """Letters, digits and underscores: it names the thruster's columns in dp.csv."""
     kind: Literal["azimuth", "tunnel"]
     x_m: Position
     y_m: Position = 0.0
@@ -389,6 +390,10 @@ class VesselSettings(_Settings):
 
     @model_validator(mode="after")
     def _shape(self) -> VesselSettings:
+        names = [t.name for t in self.thrusters]
+        twice = sorted({n for n in names if names.count(n) > 1})
+        if twice:  # each names its own columns in dp.csv
+            raise ValueError(f"thrusters: the name {twice[0]!r} is given twice")
         if (self.hull == "mesh") != (self.mesh_file is not None):
             raise ValueError("mesh_file: needed for hull 'mesh', and only for it")
         if self.hull == "mesh":

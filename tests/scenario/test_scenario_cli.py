@@ -84,6 +84,13 @@ BAD = [
     ("seed = -1\n", "seed = -1", "greater than or equal to 0"),
     ("[constants]\ng = 0\n", "constants.g = 0", "must be within [1, 30]"),
     ("[sea\nhs_m = 1\n", "not valid TOML", ""),
+    ("[dp]\njets = true\nallocation = \"direct\"\n", "dp", 'needs allocation = "thrusters"'),
+    ("[[vessel.thrusters]]\nname = \"a,b\"\nkind = \"tunnel\"\nx_m = 1.0\n"
+     "max_thrust_N = 1e4\nrate_N_s = 1e4\n", "vessel.thrusters.0.name = 'a,b'", "pattern"),
+    ("[[vessel.thrusters]]\nname = \"t\"\nkind = \"tunnel\"\nx_m = 1.0\n"
+     "max_thrust_N = 1e4\nrate_N_s = 1e4\n[[vessel.thrusters]]\nname = \"t\"\n"
+     "kind = \"tunnel\"\nx_m = 2.0\nmax_thrust_N = 1e4\nrate_N_s = 1e4\n",
+     "vessel", "the name 't' is given twice"),
 ]
 
 
