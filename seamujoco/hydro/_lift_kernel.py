@@ -10,8 +10,8 @@ Environment inputs, realised once from the shared Environment:
   current (Z, 3): rows (z, u_x, u_y) on a uniform grid in z from the seabed (or 500 m) to 0,
   sampled from Environment.current_velocity and interpolated linearly.
   jets (J, SOURCE_WIDTH): the propulsors' jet sources (seamujoco.environment._jets_kernel,
-  level 4), their velocity added to the waves' at every point (none: J = 0); the publisher
-  (seamujoco.plant.thrusters.JetPublisher, a co-simulation port) writes them in place.
+  level 4), their velocity added to the waves' at every point (none: J = 0); their publisher
+  (seamujoco.plant.thrusters.JetPublisher) updates them in place.
   wind_mean (Z,), gust_amp (Z, M) on a uniform grid in height from 0 to WIND_TOP, sampled from
   the wind field: u(z, t) = U(z) + sum_m a_m(z) cos(2 pi f_m t + phi_m), along the wind
   direction; gust (2, M) rows 2 pi f_m, phi_m.
