@@ -356,17 +356,20 @@ def plot_jets(path: Path, view: dict, dp: dict, title: str) -> None:
     ax.plot(ring[:, 0], ring[:, 1], "w-", lw=1.5, label="hull (waterline box)")
     kept = {n: dp[f"{n}_inflow_kept_fraction"] * dp[f"{n}_disc_submerged_fraction"]
             for n in names} if f"{names[0]}_inflow_kept_fraction" in dp else {}
+    legend = []
     for i, (name, row, thrust) in enumerate(zip(names, sources, view["delivered_N"],
                                                 strict=True)):
         ax.plot(row[0], row[1], "o", color="white", mec="black", ms=7)
         if row[7] > 0.0:
             ax.annotate("", xy=row[:2] + 6.0 * row[6] * row[3:5], xytext=row[:2],
                         arrowprops={"arrowstyle": "->", "color": "white", "lw": 1.5})
+        # each disc numbered, its name and thrust in the list (neighbours' labels collide)
+        ax.annotate(str(i + 1), row[:2], xytext=(-12, 4), textcoords="offset points",
+                    color="white", fontsize=8, fontweight="bold")
         share = f", keeps {100 * kept[name][-1]:.0f} %" if name in kept else ""
-        # neighbours' labels staggered above and below their discs
-        ax.annotate(f"{name}\n{thrust / 1e3:.1f} kN{share}", row[:2],
-                    xytext=(6, 6 if i % 2 == 0 else -26), textcoords="offset points",
-                    color="white", fontsize=8)
+        legend.append(f"{i + 1} {name}: {thrust / 1e3:.1f} kN{share}")
+    ax.text(0.01, 0.99, "\n".join(legend), transform=ax.transAxes, va="top", ha="left",
+            fontsize=8, color="white", bbox={"facecolor": "0.2", "alpha": 0.7, "lw": 0})
     if view.get("payload_xy") is not None:
         ax.plot(*view["payload_xy"], "s", color="tab:red", ms=8, label="payload")
     current = np.asarray(view["current"], float)
