@@ -54,6 +54,41 @@ def jets_at(sources, x, y, z, skip):
     return u, v, w
 
 
+# Radon's 7-point rule for the mean over a disc, exact for polynomials of degree 5: the
+# centre with weight 1/4, six points at sqrt(2/3) R, 60 degrees apart, 1/8 each
+DISC_RING = math.sqrt(2.0 / 3.0)
+DISC_CENTRE_WEIGHT, DISC_RING_WEIGHT = 0.25, 0.125
+
+
+@cached_njit(refcounts=False, inline="always")
+def jets_over_disc(sources, x, y, z, ax, ay, az, radius, skip):
+    """The jets' velocity (u, v, w) m/s averaged over a disc of ``radius`` m centred at
+    (x, y, z) m facing the unit axis (ax, ay, az), the jet of row ``skip`` left out: Radon's
+    7-point rule (exact to degree 5; on the Gaussian jet of a disc 2 D upstream, the
+    narrowest a disc meets in line, it errs by 0.05 % against a fine polar integral)."""
+    # two unit vectors in the disc's plane
+    if abs(az) < 0.9:
+        e1x, e1y, e1z = ay, -ax, 0.0  # axis x z-hat
+    else:
+        e1x, e1y, e1z = 0.0, az, -ay  # axis x x-hat
+    norm = math.sqrt(e1x * e1x + e1y * e1y + e1z * e1z)
+    e1x, e1y, e1z = e1x / norm, e1y / norm, e1z / norm
+    e2x, e2y, e2z = ay * e1z - az * e1y, az * e1x - ax * e1z, ax * e1y - ay * e1x
+    u, v, w = jets_at(sources, x, y, z, skip)
+    u, v, w = DISC_CENTRE_WEIGHT * u, DISC_CENTRE_WEIGHT * v, DISC_CENTRE_WEIGHT * w
+    r = DISC_RING * radius
+    for k in range(6):
+        c, s = math.cos(k * math.pi / 3.0), math.sin(k * math.pi / 3.0)
+        px = x + r * (c * e1x + s * e2x)
+        py = y + r * (c * e1y + s * e2y)
+        pz = z + r * (c * e1z + s * e2z)
+        du, dv, dw = jets_at(sources, px, py, pz, skip)
+        u += DISC_RING_WEIGHT * du
+        v += DISC_RING_WEIGHT * dv
+        w += DISC_RING_WEIGHT * dw
+    return u, v, w
+
+
 @cached_njit(refcounts=False)
 def add_jets_kernel(sources, points, n, velocity):
     """Adds the jets' velocity at the first n of points (N, 3) m to velocity (3, N) m/s (the

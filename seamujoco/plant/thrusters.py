@@ -23,7 +23,7 @@ from seamujoco.environment._airy_kernels import kinematics_kernel, kinematics_sc
 from seamujoco.environment._jets_kernel import (
     SOURCE_WIDTH,
     inflow_factor,
-    jets_at,
+    jets_over_disc,
     submerged_fraction,
 )
 from seamujoco.environment.waves import BuildUp
@@ -104,7 +104,8 @@ def propulsor_kernel(t, qpos, qvel, owner, direction, lever, force, diameter, rh
        along -R F / |F| (the water thrown against the thrust), diameter (J,) m;
     2. the axial inflow at each disc, along its jet: V_a = (u_current + u_waves + the other
        jets - v_disc) . a, v_disc = v_O + R (omega x lever) (qvel (6,): the free joint's world
-       velocity and body-frame angular velocity), the other jets as at the last instant;
+       velocity and body-frame angular velocity), the other jets as at the last instant and
+       averaged over the disc (jets_over_disc; the current and waves at its centre);
     3. the factors: momentum theory at the power the open-water thrust takes at bollard
        (inflow_factor), and the submerged fraction of the disc below the local surface
        (submerged_fraction, the disc taken as vertical); delivered = F x both;
@@ -162,8 +163,8 @@ def propulsor_kernel(t, qpos, qvel, owner, direction, lever, force, diameter, rh
         vz = qvel[2] + r20 * bx + r21 * by + r22 * bz
         x, y, z = points[i, 0], points[i, 1], points[i, 2]
         ucx, ucy = _current(current, current_z0, current_dz, min(z, 0.0))
-        jx, jy, jz = jets_at(sources, x, y, z, i)
         ax, ay, az = sources[i, 3], sources[i, 4], sources[i, 5]
+        jx, jy, jz = jets_over_disc(sources, x, y, z, ax, ay, az, 0.5 * diameter[i], i)
         inflow = ((ucx + sea[1, i] + jx - vx) * ax + (ucy + sea[2, i] + jy - vy) * ay
                   + (sea[3, i] + jz - vz) * az)
         area = 0.25 * math.pi * diameter[i] * diameter[i]

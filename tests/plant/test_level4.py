@@ -41,26 +41,40 @@ def _publisher(xs, heights, ys=None, env=CALM):
     return plant, JetPublisher(plant, [DIAMETER] * len(xs), env, qpos, qvel, current_table(env))
 
 
+def _disc_mean_inflow(jet_origin, disc_x: float, thrust: float) -> float:
+    """The fore jet's axial speed averaged over the aft disc (facing -x at disc_x, its centre
+    on the jet's axis), by a fine polar trapezoid of jets.jet_velocity."""
+    r = np.linspace(0.0, DIAMETER / 2, 801)
+    theta = np.linspace(0.0, 2.0 * np.pi, 721)[:-1]
+    radius, angle = np.meshgrid(r, theta)
+    points = np.column_stack([np.full(radius.size, disc_x), (radius * np.cos(angle)).ravel(),
+                              jet_origin[2] + (radius * np.sin(angle)).ravel()])
+    u = -jets.jet_velocity(points, jet_origin, (-1.0, 0.0, 0.0), thrust, DIAMETER,
+                           RHO)[:, 0].reshape(radius.shape)
+    return float(np.trapezoid(u.mean(axis=0) * 2.0 * np.pi * r, r) / (np.pi * DIAMETER**2 / 4))
+
+
 @pytest.mark.parametrize("spacing", [2.0, 5.0, 10.0])
 def test_a_thruster_in_anothers_jet_loses_what_momentum_theory_gives(spacing):
     """Two thrusters in line, the aft one spacing x D behind the other in its jet: the aft one's
-    axial inflow is the fore one's jet velocity at its disc (jets.jet_velocity) and it keeps
-    the thrust momentum theory gives at the same power (jets.delivered_thrust); the fore one
-    keeps all. Printed beside the ABS tandem curve, which is not asserted (a different model:
-    it takes the whole disc's mean inflow and the hull)."""
+    axial inflow is the fore one's jet velocity averaged over its disc (against a fine polar
+    integral of jets.jet_velocity: 0.2 %, the 7-point rule's error being 0.05 %) and it keeps
+    the thrust momentum theory gives at the same power (jets.delivered_thrust, 0.1 %); the fore
+    one keeps all. The kept fractions are those of the kernels' own tandem test (0.655,
+    0.728, 0.808), printed beside the ABS tandem curve, which is not asserted (a different
+    model: empirical, with the hull and swirl)."""
     plant, publisher = _publisher([0.0, -spacing * DIAMETER], [-5.0, -5.0])
     publisher.update(0.0)  # the jets are thrown
     publisher.update(0.0)  # the aft thruster meets the fore one's jet
     state = publisher.state
-    jet = jets.jet_velocity([[-spacing * DIAMETER, 0.0, -5.0]], (0.0, 0.0, -5.0),
-                            (-1.0, 0.0, 0.0), 100e3, DIAMETER, RHO)[0]
-    assert state[1, AXIAL_INFLOW] == pytest.approx(-jet[0], rel=1e-12)
-    _, kept, _ = jets.delivered_thrust(100e3, DIAMETER, RHO, -jet[0], 1.0)
-    assert state[1, INFLOW_FACTOR] == pytest.approx(kept, rel=1e-12)
+    inflow = _disc_mean_inflow((0.0, 0.0, -5.0), -spacing * DIAMETER, 100e3)
+    assert state[1, AXIAL_INFLOW] == pytest.approx(inflow, rel=2e-3)
+    _, kept, _ = jets.delivered_thrust(100e3, DIAMETER, RHO, inflow, 1.0)
+    assert state[1, INFLOW_FACTOR] == pytest.approx(kept, rel=1e-3)
     assert state[0, INFLOW_FACTOR] == 1.0 and state[0, DELIVERED] == pytest.approx(100e3)
     assert 0.0 < kept < 1.0
     # the loads the step applies carry the losses: the aft thruster's surge component
-    assert plant.load[2, 0] == pytest.approx(kept)
+    assert plant.load[2, 0] == pytest.approx(state[1, INFLOW_FACTOR], rel=1e-12)
     assert plant.load[0, 0] == 1.0
     print(f"x/D {spacing:g}: momentum theory keeps {kept:.3f}, "
           f"ABS {float(jets.abs_tandem_fraction(spacing)):.3f}")
