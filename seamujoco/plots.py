@@ -327,7 +327,7 @@ def plot_jets(path: Path, view: dict, dp: dict, title: str) -> None:
     waterline box and the payload) beside each thruster's thrust kept (inflow x submerged
     fraction) over the run. ``view``: time_s, sources (J, SOURCE_WIDTH), names, outline (4, 2)
     m, payload_xy (2,) m or None, current (3,) m/s at that depth; dp: the dp table."""
-    from seamujoco.environment._jets_kernel import add_jets_kernel
+    from seamujoco.environment.jets import sources_velocity
 
     plt = _pyplot()
     sources, names = np.asarray(view["sources"], float), view["names"]
@@ -342,11 +342,9 @@ def plot_jets(path: Path, view: dict, dp: dict, title: str) -> None:
     lo, hi = reach.min(axis=0) - 8.0, reach.max(axis=0) + 8.0
     x, y = np.linspace(lo[0], hi[0], 320), np.linspace(lo[1], hi[1], 320)
     gx, gy = np.meshgrid(x, y)
-    points = np.ascontiguousarray(np.column_stack([gx.ravel(), gy.ravel(),
-                                                   np.full(gx.size, depth)]))
-    added = np.zeros((3, len(points)))
-    add_jets_kernel(sources, points, len(points), added)
-    speed = np.hypot(added[0], added[1]).reshape(gx.shape)
+    added = sources_velocity(sources, np.column_stack([gx.ravel(), gy.ravel(),
+                                                       np.full(gx.size, depth)]))
+    speed = np.hypot(added[:, 0], added[:, 1]).reshape(gx.shape)
 
     fig, (ax, ax_t) = plt.subplots(1, 2, figsize=(14, 6.2), constrained_layout=True,
                                    gridspec_kw={"width_ratios": [1.25, 1.0]})

@@ -410,9 +410,7 @@ class Scene:
             reach = min(DECAY * u0 * d0 / JET_DRAWN_SPEED - DECAY * d0, JET_DRAWN_LENGTH)
             if not reach > 0.0 or scene.ngeom >= scene.maxgeom:
                 continue
-            lever = (thruster.x_m, thruster.y_m,
-                     thruster.z_m if thruster.z_m is not None else -draft)
-            disc = origin + rot @ np.asarray(lever, float)
+            disc = origin + rot @ np.array([thruster.x_m, thruster.y_m, thruster.height(draft)])
             heading = math.radians(direction[i])
             axis = np.array([math.cos(heading), math.sin(heading), 0.0])
             side = np.array([-axis[1], axis[0], 0.0])

@@ -72,8 +72,7 @@ class DPSimulation:
         if dp.allocation == "thrusters":
             layout = thruster_layout(vessel)
             allocator = ThrustAllocator(layout, vessel.geometry.length, dp.heading_priority)
-            heights = [t.z_m if t.z_m is not None else -vessel.geometry.draft
-                       for t in vessel.settings.thrusters]
+            heights = [t.height(vessel.geometry.draft) for t in vessel.settings.thrusters]
             self.thrusters = ThrusterPlant(allocator, [t.time_constant_s for t in
                                                        vessel.settings.thrusters], heights)
             sim.thrusters = self.thrusters  # part of the plant's step from now on

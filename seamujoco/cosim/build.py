@@ -259,7 +259,7 @@ def _consumer_config(sc, components: int) -> dict:
     wind = sc.vessel.wind
     freeboard = v.geometry.depth - v.geometry.draft
     return {"components": components, "stretching": sc.sea.stretching,
-            "jets": len(sc.vessel.thrusters) if sc.dp.jets else 0,
+            "jets": ports.scenario_jets(sc),
             "draft": v.geometry.draft,
             "wind_height": wind.height_m if wind.height_m is not None else 0.5 * freeboard}
 
@@ -327,7 +327,7 @@ def system(sc, folder: Path, step: float = 0.01, ssp: bool = False) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     env = Environment.realise(sc)
     count = len(env.waves)
-    jets = len(sc.vessel.thrusters) if sc.dp.jets else 0  # level 4: the vessel's thrusters
+    jets = ports.scenario_jets(sc)
     environment_fmu(sc, folder / "environment.fmu", points=len(SYSTEM_POINTS), env=env,
                     jets=jets)
     for kind in ("vessel", "lift"):

@@ -33,8 +33,9 @@ import json
 
 import numpy as np
 
-from seamujoco.environment._jets_kernel import SOURCE_FIELDS, SPREADING, add_jets_kernel
+from seamujoco.environment._jets_kernel import SOURCE_FIELDS, SPREADING
 from seamujoco.environment.environment import canonical
+from seamujoco.environment.jets import sources_velocity
 
 CONSTANTS = (("g", "m/s2", "acceleration of gravity"),
              ("rho_water", "kg/m3", "density of sea water"),
@@ -115,6 +116,11 @@ def jet_name(j: int, field: str) -> str:
     return f"jet_{j}.{field}"
 
 
+def scenario_jets(sc) -> int:
+    """The jets a scenario's vessel publishes (level 4): one per thruster with [dp] jets."""
+    return len(sc.vessel.thrusters) if sc.dp.jets else 0
+
+
 def jet_names(count: int) -> tuple[str, ...]:
     """The level-4 source ports of ``count`` jets, jet by jet in JET_FIELDS order (the rows
     of seamujoco.environment._jets_kernel's source table)."""
@@ -164,13 +170,11 @@ def point_flow(env, points, t: float, jets=None) -> np.ndarray:
     (P, 7) rows of current (3), wind (3), m/s, and the surface elevation above the point, m
     (the order of POINT_OUTPUTS); the current with the jets ``jets`` (J, SOURCE_WIDTH;
     level 4) superimposed."""
-    points = np.ascontiguousarray(np.asarray(points, float).reshape(-1, 3))
+    points = np.asarray(points, float).reshape(-1, 3)
     out = np.empty((len(points), 7))
     out[:, 0:3] = env.current_velocity(points)
     if jets is not None and len(jets):
-        added = np.zeros((3, len(points)))
-        add_jets_kernel(jets, points, len(points), added)
-        out[:, 0:3] += added.T
+        out[:, 0:3] += sources_velocity(jets, points)
     out[:, 3:6] = env.wind_velocity(points, t)
     out[:, 6] = np.ravel(env.elevation(points[:, 0], points[:, 1], t))
     return out

@@ -539,7 +539,7 @@ class VesselSlave(_EnvironmentConsumer):
             self._real_port(name, _OUT, unit, text)
         sc = _scenario(self.resources)
         # level 4: the thrusters' jets, published for the environment to superimpose
-        jets = len(sc.vessel.thrusters) if sc.dp.jets else 0
+        jets = ports.scenario_jets(sc)
         self._jet_ports = ports.jet_names(jets)
         for j in range(1, jets + 1):
             for field, unit, text in ports.JET_FIELDS:
@@ -600,12 +600,9 @@ class VesselSlave(_EnvironmentConsumer):
     def _own_jets_at_hull(self) -> np.ndarray:
         """The velocity (3,) m/s that this vessel's own jets, as last published, add at its
         hull_current point (what the environment superimposed there)."""
-        from seamujoco.environment._jets_kernel import add_jets_kernel
+        from seamujoco.environment.jets import sources_velocity
 
-        added = np.zeros((3, 1))
-        add_jets_kernel(self.dp.jets.sources, self.values(self._point_names[:3])[None, :], 1,
-                        added)
-        return added[:, 0]
+        return sources_velocity(self.dp.jets.sources, self.values(self._point_names[:3]))[0]
 
     def _publish(self) -> None:
         import mujoco

@@ -101,6 +101,13 @@ def add_jets_kernel(sources, points, n, velocity):
 
 
 @cached_njit(refcounts=False)
+def efflux_velocity(thrust, area, rho):
+    """u_0 = 2 v_i = sqrt(2 T / (rho A)) (m/s): the fully contracted slipstream's velocity of
+    a disc of area A (m^2) giving the thrust T >= 0 (N) at bollard."""
+    return math.sqrt(2.0 * max(thrust, 0.0) / (rho * area))
+
+
+@cached_njit(refcounts=False)
 def thrust_at_power(power, area, rho, inflow):
     """(T N, v_i m/s): the thrust and induced velocity of a disc of area A (m^2) at the ideal
     power P (W) in an axial inflow V_a >= 0 (m/s): P = T (V_a + v_i), T = 2 rho A (V_a + v_i)

@@ -58,8 +58,8 @@ def efflux(thrust: float, diameter: float, rho: float) -> tuple[float, float]:
     """(u_0, d_0): the fully contracted slipstream of a disc of diameter D (m) giving the
     thrust T (N) at bollard: u_0 = 2 v_i = sqrt(2 T / (rho A)) (m/s) through half the disc's
     area, d_0 = D / sqrt(2) (m); its momentum flux rho u_0^2 pi d_0^2 / 4 is T."""
-    area = disc_area(diameter)
-    return math.sqrt(2.0 * max(thrust, 0.0) / (rho * area)), diameter / math.sqrt(2.0)
+    return (_jets_kernel.efflux_velocity(float(thrust), disc_area(diameter), float(rho)),
+            diameter / math.sqrt(2.0))
 
 
 def decay_constant(spreading: float = SPREADING) -> float:
@@ -97,12 +97,18 @@ def jets_velocity(points, origins, axes, thrusts, diameters, rho: float) -> np.n
     jet's field (``jet_velocity``), as the paper proposes for wave particle velocities.
     origins, axes (J, 3); thrusts (J,) N; diameters (J,) m. A jet adds nothing upstream of its
     own disc, and nothing at zero thrust."""
-    pts = np.ascontiguousarray(np.asarray(points, dtype=float).reshape(-1, 3))
     sources = np.array([jet_source(o, a, t, d, rho) for o, a, t, d in zip(
         np.reshape(origins, (-1, 3)), np.reshape(axes, (-1, 3)), np.ravel(thrusts),
         np.ravel(diameters), strict=True)]).reshape(-1, SOURCE_WIDTH)
+    return sources_velocity(sources, points)
+
+
+def sources_velocity(sources, points) -> np.ndarray:
+    """The velocity (N, 3) m/s the jets of a source table (J, SOURCE_WIDTH;
+    seamujoco.environment._jets_kernel) add at points (N, 3) m."""
+    pts = np.ascontiguousarray(np.asarray(points, dtype=float).reshape(-1, 3))
     velocity = np.zeros((3, len(pts)))
-    _jets_kernel.add_jets_kernel(sources, pts, len(pts), velocity)
+    _jets_kernel.add_jets_kernel(np.asarray(sources, float), pts, len(pts), velocity)
     return velocity.T.copy()
 
 

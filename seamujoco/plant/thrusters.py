@@ -22,6 +22,7 @@ from seamujoco.control.allocation import ThrustAllocator
 from seamujoco.environment._airy_kernels import kinematics_kernel, kinematics_scratch
 from seamujoco.environment._jets_kernel import (
     SOURCE_WIDTH,
+    efflux_velocity,
     inflow_factor,
     jets_over_disc,
     submerged_fraction,
@@ -176,7 +177,7 @@ def propulsor_kernel(t, qpos, qvel, owner, direction, lever, force, diameter, rh
         state[i, DELIVERED] = state[i, OPEN_WATER] * kept * wet
     for i in range(n_jets):
         area = 0.25 * math.pi * diameter[i] * diameter[i]
-        sources[i, 7] = math.sqrt(2.0 * state[i, DELIVERED] / (rho * area))
+        sources[i, 7] = efflux_velocity(state[i, DELIVERED], area, rho)
     for c in range(force.shape[0]):
         i = owner[c]
         factor = state[i, INFLOW_FACTOR] * state[i, SUBMERGENCE_FACTOR]

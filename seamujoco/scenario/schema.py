@@ -306,6 +306,10 @@ class ThrusterSettings(_Settings):
     Default: the disc that takes max_thrust_N at a loading of JET_DISC_LOADING_PA (a choice,
     stated: 100 kPa, an efflux of some 14 m/s at full thrust)."""
 
+    def height(self, draft: float) -> float:
+        """z_m, or the keel's -draft (m, vessel frame)."""
+        return self.z_m if self.z_m is not None else -draft
+
     def disc_diameter(self) -> float:
         """diameter_m, or the default's: D = sqrt(4 T_max / (pi q)), q the disc loading."""
         if self.diameter_m is not None:
